@@ -1,0 +1,45 @@
+# Two commands on a fresh Debian 12 machine: `make demo` and `make test`.
+# Each installs the missing Debian packages, configures and builds into $(BUILD), then runs.
+
+BUILD       ?= build
+BUILD_TYPE  ?= Release
+CMAKE_FLAGS ?=
+GENERATOR   := $(if $(shell command -v ninja 2>/dev/null),-G Ninja,)
+ANFIS       := $(BUILD)/cli/anfis
+JOBS        ?= $(shell nproc 2>/dev/null || echo 2)
+
+.PHONY: all deps configure build test demo data bench format clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+configure: deps
+	@if [ -f $(BUILD)/CMakeCache.txt ]; then \
+	  cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS) > /dev/null; \
+	else \
+	  cmake -S . -B $(BUILD) $(GENERATOR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS); \
+	fi
+
+build: configure
+	cmake --build $(BUILD) --parallel $(JOBS)
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure --parallel $(JOBS)
+
+demo: build
+	@scripts/demo.sh $(ANFIS)
+
+# Regenerates the committed default data set in data/ byte-identically.
+data: build
+	@scripts/make-data.sh $(ANFIS)
+
+bench: build
+	$(BUILD)/bench/anfis_bench_plant
+
+format:
+	find core runtime plant trainer codegen cli tests bench -name '*.h' -o -name '*.cc' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD)

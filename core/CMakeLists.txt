@@ -1,0 +1,10 @@
+anfis_add_library(anfis_core
+  SOURCES
+    src/atomic_file.cc
+    src/error.cc
+    src/json_cursor.cc
+    src/log.cc
+    src/random.cc
+    src/version.cc
+  DEPS anfis_runtime nlohmann_json::nlohmann_json)
+target_compile_definitions(anfis_core PRIVATE ANFIS_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,5 @@
+include(GoogleTest)
+add_subdirectory(runtime)
+add_subdirectory(core)
+add_subdirectory(plant)
+add_subdirectory(cli)

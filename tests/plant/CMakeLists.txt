@@ -1,0 +1,1 @@
+anfis_add_test(plant_steady_state_test SOURCES steady_state_test.cc DEPS anfis_plant)
