@@ -8,3 +8,7 @@ anfis_add_library(anfis_core
     src/version.cc
   DEPS anfis_runtime nlohmann_json::nlohmann_json)
 target_compile_definitions(anfis_core PRIVATE ANFIS_VERSION="${PROJECT_VERSION}")
+
+# Further core sources, one fragment each (ANFIS model format, log sidecar).
+include(${CMAKE_CURRENT_SOURCE_DIR}/model.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sidecar.cmake OPTIONAL)

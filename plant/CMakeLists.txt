@@ -1,5 +1,11 @@
-anfis_add_library(anfis_plant
+# The physics (eq. (1), parameters, steady states).
+anfis_add_library(anfis_plant_model
   SOURCES
     src/plant_parameters.cc
     src/three_tank_model.cc
   DEPS anfis_core Eigen3::Eigen)
+
+# Further plant libraries, one fragment each (simulation, control design, excitation).
+include(${CMAKE_CURRENT_SOURCE_DIR}/control.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/excitation.cmake OPTIONAL)

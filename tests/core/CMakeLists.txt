@@ -1,0 +1,2 @@
+include(${CMAKE_CURRENT_SOURCE_DIR}/log.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/model.cmake OPTIONAL)
