@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
@@ -34,6 +35,76 @@ std::string FormatNumber(double v) {
   return s.str();
 }
 
+// nlohmann::json reports a number literal that overflows a double (1e999) as out_of_range 406,
+// with neither a position nor a path, so this SAX pass runs only after such a failure and finds the JSON pointer and line of the literal.
+class OverflowLocator : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  explicit OverflowLocator(const std::string& text) : text_(text) {}
+
+  bool null() override { return Value(); }
+  bool boolean(bool) override { return Value(); }
+  bool number_integer(number_integer_t) override { return Value(); }
+  bool number_unsigned(number_unsigned_t) override { return Value(); }
+  bool number_float(number_float_t, const string_t&) override { return Value(); }
+  bool string(string_t&) override { return Value(); }
+  bool binary(binary_t&) override { return Value(); }
+  bool start_object(std::size_t) override {
+    frames_.push_back(Frame{false, 0, ""});
+    return true;
+  }
+  bool key(string_t& key) override {
+    frames_.back().key = key;
+    return true;
+  }
+  bool end_object() override { return EndContainer(); }
+  bool start_array(std::size_t) override {
+    frames_.push_back(Frame{true, 0, ""});
+    return true;
+  }
+  bool end_array() override { return EndContainer(); }
+  bool parse_error(std::size_t position, const std::string& token,
+                   const nlohmann::detail::exception&) override {
+    path_ = CurrentPath();
+    token_ = token;
+    line_ = 1;
+    for (std::size_t i = 0; i < position && i < text_.size(); ++i) line_ += text_[i] == '\n';
+    return false;
+  }
+
+  const std::string& path() const { return path_; }
+  const std::string& token() const { return token_; }
+  std::size_t line() const { return line_; }
+
+ private:
+  struct Frame {
+    bool is_array;
+    std::size_t index;
+    std::string key;
+  };
+
+  bool Value() {
+    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
+    return true;
+  }
+  bool EndContainer() {
+    frames_.pop_back();
+    return Value();
+  }
+  std::string CurrentPath() const {
+    std::string path;
+    for (const Frame& f : frames_) {
+      path += "/" + (f.is_array ? std::to_string(f.index) : EscapeKey(f.key));
+    }
+    return path;
+  }
+
+  const std::string& text_;
+  std::vector<Frame> frames_;
+  std::string path_;
+  std::string token_;
+  std::size_t line_ = 0;
+};
+
 }  // namespace
 
 JsonCursor JsonCursor::Parse(const std::string& text, const std::string& source) {
@@ -43,7 +114,8 @@ JsonCursor JsonCursor::Parse(const std::string& text, const std::string& source)
   } catch (const nlohmann::json::parse_error& e) {
     // nlohmann reports a byte offset; turn it into line:column.
     size_t line = 1, column = 1;
-    for (size_t i = 0; i < e.byte && i < text.size(); ++i) {
+    // e.byte counts from 1 and points at the offending character.
+    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
       if (text[i] == '\n') {
         ++line;
         column = 1;
@@ -53,6 +125,14 @@ JsonCursor JsonCursor::Parse(const std::string& text, const std::string& source)
     }
     throw Error(source + ":" + std::to_string(line) + ":" + std::to_string(column),
                 "invalid JSON");
+  } catch (const nlohmann::json::out_of_range&) {
+    OverflowLocator locator(text);
+    nlohmann::json::sax_parse(text, &locator);
+    throw Error(source + ": " + (locator.path().empty() ? "(root)" : locator.path()),
+                "number " + locator.token() + " on line " + std::to_string(locator.line()) +
+                    " is not a finite double");
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(source, std::string("invalid JSON: ") + e.what());
   }
   const nlohmann::json* value = root.get();
   return JsonCursor(std::move(root), value, source, "");

@@ -2,8 +2,8 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <string_view>
+#include <system_error>
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
@@ -16,6 +16,96 @@ const std::vector<std::string>& RigLogColumns() {
   return columns;
 }
 
+namespace {
+
+bool IsBlankChar(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// Why a column name cannot be written to (and read back from) a header, or "".
+std::string ColumnNameProblem(const std::string& name) {
+  if (name.empty()) return "empty column name";
+  for (char c : name) {
+    if (c == ',' || c == '\n' || c == '\r') {
+      return "column name \"" + name + "\" contains a comma or a line break";
+    }
+  }
+  if (IsBlankChar(name.front()) || IsBlankChar(name.back())) {
+    return "column name \"" + name + "\" has surrounding blanks";
+  }
+  if (name.front() == '#') return "column name \"" + name + "\" starts with '#'";
+  return "";
+}
+
+// Shortest text that reads back to the same double, or fixed decimals (locale independent).
+std::string FormatDouble(double v, int decimals) {
+  char buf[400];  // fixed notation of DBL_MAX needs 309 digits, plus up to 17 decimals
+  const std::to_chars_result r =
+      decimals < 0 ? std::to_chars(buf, buf + sizeof buf, v)
+                   : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  if (r.ec != std::errc()) throw Error("log", "cannot format a number");
+  std::string s(buf, r.ptr);
+  if (decimals >= 0 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) {
+    s.erase(0, 1);  // a value that rounds to zero is written 0.000, never -0.000
+  }
+  return s;
+}
+
+std::string Where(const std::string& source, size_t line, size_t column) {
+  return source + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+struct Cell {
+  std::string_view text;  // without surrounding blanks
+  size_t column;          // 1-based character column of the text (of the cell if blank)
+};
+
+// Splits one line (without its line end) at commas.
+void SplitCells(std::string_view line, std::vector<Cell>* cells) {
+  cells->clear();
+  size_t start = 0;
+  for (;;) {
+    const size_t comma = line.find(',', start);
+    const size_t end = comma == std::string_view::npos ? line.size() : comma;
+    size_t b = start, e = end;
+    while (b < e && IsBlankChar(line[b])) ++b;
+    while (e > b && IsBlankChar(line[e - 1])) --e;
+    cells->push_back({line.substr(b, e - b), (b < e ? b : start) + 1});
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+}
+
+std::string Quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
+
+std::string ColumnLabel(const std::vector<std::string>& columns, size_t c) {
+  return "column " + std::to_string(c + 1) + " " + Quoted(columns[c]);
+}
+
+// Parses a decimal number (optional sign, digits with optional point, optional exponent) with
+// std::from_chars, which ignores the C locale. Returns false with *why set when the cell is not
+// a finite double; "nan", "inf" and "infinity" parse and are then rejected as not finite.
+bool ParseNumber(std::string_view text, double* value, std::string* why) {
+  std::string_view digits = text;
+  if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-') digits.remove_prefix(1);
+  const char* first = digits.data();
+  const char* last = first + digits.size();
+  const std::from_chars_result r = std::from_chars(first, last, *value);
+  if (r.ec == std::errc::invalid_argument || r.ptr != last) {
+    *why = "is not a number";
+    return false;
+  }
+  if (r.ec == std::errc::result_out_of_range) {
+    *why = "is outside the range of a double";
+    return false;
+  }
+  if (!std::isfinite(*value)) {
+    *why = "is not finite";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 int Log::IndexOf(const std::string& name) const {
   for (size_t i = 0; i < columns.size(); ++i) {
     if (columns[i] == name) return static_cast<int>(i);
@@ -25,14 +115,23 @@ int Log::IndexOf(const std::string& name) const {
 
 const std::vector<double>& Log::Column(const std::string& name) const {
   const int i = IndexOf(name);
-  if (i < 0) throw Error("log", "no column \"" + name + "\"");
+  if (i < 0) throw Error("log", "no column " + Quoted(name));
+  return values[static_cast<size_t>(i)];
+}
+
+std::vector<double>& Log::MutableColumn(const std::string& name) {
+  const int i = IndexOf(name);
+  if (i < 0) throw Error("log", "no column " + Quoted(name));
   return values[static_cast<size_t>(i)];
 }
 
 int Log::AddColumn(const std::string& name) {
-  if (IndexOf(name) >= 0) throw Error("log", "duplicate column \"" + name + "\"");
+  const std::string problem = ColumnNameProblem(name);
+  if (!problem.empty()) throw Error("log", problem);
+  if (IndexOf(name) >= 0) throw Error("log", "duplicate column " + Quoted(name));
+  const size_t n = rows();
   columns.push_back(name);
-  values.emplace_back(rows(), 0.0);
+  values.emplace_back(n, 0.0);
   return static_cast<int>(columns.size() - 1);
 }
 
@@ -41,142 +140,169 @@ double Log::SampleTime() const {
   return values[0][1] - values[0][0];
 }
 
-namespace {
-
-struct Cell {
-  std::string text;
-  size_t column;  // 1-based character column of the cell's start
-};
-
-std::string Trim(const std::string& s) {
-  size_t b = 0, e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
-  return s.substr(b, e - b);
-}
-
-std::vector<Cell> SplitCells(const std::string& line) {
-  std::vector<Cell> cells;
-  size_t start = 0;
-  for (;;) {
-    const size_t comma = line.find(',', start);
-    const size_t end = comma == std::string::npos ? line.size() : comma;
-    cells.push_back({Trim(line.substr(start, end - start)), start + 1});
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+bool Log::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (columns.empty()) return fail("the log has no columns");
+  if (values.size() != columns.size()) {
+    return fail(std::to_string(columns.size()) + " column names but " +
+                std::to_string(values.size()) + " value columns");
   }
-  return cells;
-}
-
-bool IsBlank(const std::string& line) { return Trim(line).empty(); }
-
-std::string Where(const std::string& source, size_t line, size_t column = 0) {
-  std::string w = source + ":" + std::to_string(line);
-  if (column > 0) w += ":" + std::to_string(column);
-  return w;
-}
-
-std::string FormatDouble(double v, int decimals) {
-  char buf[64];
-  if (decimals >= 0) {
-    // Values that round to zero are written as 0, never as -0.000.
-    if (std::fabs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    return buf;
-  }
-  const auto result = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, result.ptr);
-}
-
-}  // namespace
-
-Log ParseLogCsv(const std::string& text, const std::string& source,
-                const LogReadOptions& options) {
-  Log log;
-  size_t line_no = 0;
-  size_t pos = 0;
-  bool have_header = false;
-  size_t header_line = 0;
-  while (pos <= text.size()) {
-    size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) nl = text.size();
-    std::string line = text.substr(pos, nl - pos);
-    pos = nl + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (IsBlank(line) || Trim(line)[0] == '#') {
-      if (nl == text.size()) break;
-      continue;
+  const size_t n = values[0].size();
+  for (size_t c = 0; c < columns.size(); ++c) {
+    const std::string problem = ColumnNameProblem(columns[c]);
+    if (!problem.empty()) return fail(problem);
+    for (size_t d = 0; d < c; ++d) {
+      if (columns[d] == columns[c]) return fail("duplicate column " + Quoted(columns[c]));
     }
-    const std::vector<Cell> cells = SplitCells(line);
-    if (!have_header) {
+    if (values[c].size() != n) {
+      return fail(ColumnLabel(columns, c) + " has " + std::to_string(values[c].size()) +
+                  " rows, column 1 has " + std::to_string(n));
+    }
+    for (size_t r = 0; r < n; ++r) {
+      if (!std::isfinite(values[c][r])) {
+        return fail(ColumnLabel(columns, c) + " row " + std::to_string(r + 1) + " is not finite");
+      }
+    }
+  }
+  return true;
+}
+
+bool LogReadOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (!(std::isfinite(time_step_tolerance) && time_step_tolerance >= 0 &&
+        time_step_tolerance < 0.5)) {
+    return fail("time_step_tolerance must be in [0, 0.5)");
+  }
+  if (min_rows < 1) return fail("min_rows must be >= 1");
+  for (const std::string& name : required_columns) {
+    const std::string problem = ColumnNameProblem(name);
+    if (!problem.empty()) return fail("required_columns: " + problem);
+  }
+  return true;
+}
+
+bool LogWriteOptions::IsValid(std::string* error) const {
+  if (decimals < -1 || decimals > 17) {
+    if (error) *error = "decimals must be -1 (shortest round trip) or 0..17";
+    return false;
+  }
+  return true;
+}
+
+Log ParseLogCsv(const std::string& text, const std::string& source, const LogReadOptions& options) {
+  {
+    std::string error;
+    if (!options.IsValid(&error)) throw Error("LogReadOptions", error);
+  }
+  std::string_view rest(text);
+  if (rest.substr(0, 3) == "\xEF\xBB\xBF") rest.remove_prefix(3);  // UTF-8 byte order mark
+
+  Log log;
+  std::vector<Cell> cells;
+  size_t line_no = 0;
+  size_t header_line = 0;
+  size_t last_content_line = 0;
+  double t0 = 0.0, dt0 = 0.0;
+  while (!rest.empty()) {
+    const size_t nl = rest.find('\n');
+    std::string_view line = rest.substr(0, nl);
+    rest.remove_prefix(nl == std::string_view::npos ? rest.size() : nl + 1);
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos || line[first] == '#') continue;  // blank or comment
+    last_content_line = line_no;
+    SplitCells(line, &cells);
+
+    if (header_line == 0) {
       header_line = line_no;
-      for (const Cell& c : cells) {
-        if (c.text.empty()) throw Error(Where(source, line_no, c.column), "empty column name");
-        if (log.IndexOf(c.text) >= 0) {
-          throw Error(Where(source, line_no, c.column), "duplicate column \"" + c.text + "\"");
+      for (const Cell& cell : cells) {
+        const std::string name(cell.text);
+        if (name.empty()) throw Error(Where(source, line_no, cell.column), "empty column name");
+        if (log.IndexOf(name) >= 0) {
+          throw Error(Where(source, line_no, cell.column), "duplicate column " + Quoted(name));
         }
-        log.columns.push_back(c.text);
+        log.columns.push_back(name);
+      }
+      if (log.columns[0] != "t_s") {
+        throw Error(Where(source, line_no, cells[0].column),
+                    "the first column must be \"t_s\", found " + Quoted(log.columns[0]));
+      }
+      for (const std::string& required : options.required_columns) {
+        if (log.IndexOf(required) < 0) {
+          throw Error(Where(source, line_no, line.size() + 1),
+                      "missing column " + Quoted(required));
+        }
       }
       log.values.assign(log.columns.size(), {});
-      have_header = true;
-      if (nl == text.size()) break;
       continue;
     }
-    if (cells.size() != log.columns.size()) {
-      throw Error(Where(source, line_no), "expected " + std::to_string(log.columns.size()) +
-                                              " cells, found " + std::to_string(cells.size()));
+
+    const size_t n_columns = log.columns.size();
+    if (cells.size() != n_columns) {
+      if (cells.size() > n_columns) {
+        throw Error(Where(source, line_no, cells[n_columns].column),
+                    "expected " + std::to_string(n_columns) + " cells, found " +
+                        std::to_string(cells.size()) + " (extra cell after " +
+                        ColumnLabel(log.columns, n_columns - 1) + ")");
+      }
+      throw Error(Where(source, line_no, line.size() + 1),
+                  "expected " + std::to_string(n_columns) + " cells, found " +
+                      std::to_string(cells.size()) + " (" + ColumnLabel(log.columns, cells.size()) +
+                      " is missing)");
     }
-    for (size_t c = 0; c < cells.size(); ++c) {
+    for (size_t c = 0; c < n_columns; ++c) {
       const Cell& cell = cells[c];
-      const std::string& name = log.columns[c];
       if (cell.text.empty()) {
-        throw Error(Where(source, line_no, cell.column), "empty cell in column \"" + name + "\"");
-      }
-      char* end = nullptr;
-      const double v = std::strtod(cell.text.c_str(), &end);
-      if (end == cell.text.c_str() || *end != '\0') {
         throw Error(Where(source, line_no, cell.column),
-                    "\"" + cell.text + "\" in column \"" + name + "\" is not a number");
+                    "empty cell in " + ColumnLabel(log.columns, c));
       }
-      if (!std::isfinite(v)) {
+      double v = 0.0;
+      std::string why;
+      if (!ParseNumber(cell.text, &v, &why)) {
         throw Error(Where(source, line_no, cell.column),
-                    "\"" + cell.text + "\" in column \"" + name + "\" is not finite");
+                    Quoted(cell.text) + " in " + ColumnLabel(log.columns, c) + " " + why);
       }
       log.values[c].push_back(v);
     }
-    // Time: strictly increasing and regular.
+
+    // Time: strictly increasing and, unless allowed otherwise, on the grid t0 + k * dt0.
     const std::vector<double>& t = log.values[0];
-    const size_t n = t.size();
-    if (n >= 2) {
-      const double dt = t[n - 1] - t[n - 2];
-      if (!(dt > 0)) {
-        throw Error(Where(source, line_no, cells[0].column),
-                    "time " + cells[0].text + " does not increase");
+    const size_t k = t.size() - 1;
+    const std::string where_t = Where(source, line_no, cells[0].column);
+    if (k == 0) {
+      t0 = t[0];
+    } else {
+      if (!(t[k] > t[k - 1])) {
+        throw Error(where_t, "time " + std::string(cells[0].text) + " s in column 1 \"t_s\" " +
+                                 "does not increase (previous row: " + FormatDouble(t[k - 1], -1) +
+                                 " s)");
       }
-      const double dt0 = t[1] - t[0];
-      if (!options.allow_irregular_time && std::fabs(dt - dt0) > options.time_step_tolerance * dt0) {
-        throw Error(Where(source, line_no, cells[0].column),
-                    "irregular time step " + FormatDouble(dt, -1) + " s (the log's step is " +
-                        FormatDouble(dt0, -1) + " s)");
+      if (k == 1) dt0 = t[1] - t[0];
+      const double expected = t0 + static_cast<double>(k) * dt0;
+      if (!options.allow_irregular_time &&
+          std::fabs(t[k] - expected) > options.time_step_tolerance * dt0) {
+        throw Error(where_t, "irregular time in column 1 \"t_s\": " + std::string(cells[0].text) +
+                                 " s, expected " + FormatDouble(expected, -1) +
+                                 " s (the first two rows set the " + "sample time " +
+                                 FormatDouble(dt0, -1) + " s)");
       }
     }
-    if (nl == text.size()) break;
   }
-  if (!have_header) throw Error(Where(source, 1), "empty file: no header line");
-  if (log.columns[0] != "t_s") {
-    throw Error(Where(source, header_line, 1),
-                "the first column must be \"t_s\", found \"" + log.columns[0] + "\"");
-  }
-  for (const std::string& required : options.required_columns) {
-    if (log.IndexOf(required) < 0) {
-      throw Error(Where(source, header_line), "missing column \"" + required + "\"");
-    }
+  if (header_line == 0) {
+    throw Error(Where(source, line_no == 0 ? 1 : line_no, 1),
+                "empty file: no header line (only blank or comment lines)");
   }
   if (log.rows() < options.min_rows) {
-    throw Error(Where(source, line_no), "only " + std::to_string(log.rows()) +
-                                            " data rows; at least " +
-                                            std::to_string(options.min_rows) + " needed");
+    throw Error(Where(source, last_content_line, 1),
+                "only " + std::to_string(log.rows()) + " data rows; at least " +
+                    std::to_string(options.min_rows) + " needed");
   }
   return log;
 }
@@ -186,6 +312,9 @@ Log ReadLogCsv(const std::string& path, const LogReadOptions& options) {
 }
 
 std::string FormatLogCsv(const Log& log, const LogWriteOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw Error("LogWriteOptions", error);
+  if (!log.IsValid(&error)) throw Error("log", error);
   std::string out;
   for (size_t c = 0; c < log.columns.size(); ++c) {
     if (c) out += ',';
