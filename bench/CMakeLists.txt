@@ -1,0 +1,5 @@
+if(TARGET anfis_plant_sim)
+  add_executable(anfis_bench_plant plant_bench.cc)
+  target_link_libraries(anfis_bench_plant PRIVATE anfis_plant_sim benchmark::benchmark)
+  anfis_target_defaults(anfis_bench_plant)
+endif()

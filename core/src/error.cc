@@ -20,9 +20,7 @@ CheckFailure::CheckFailure(const char* file, int line, const char* condition)
   stream_ << "internal check failed (" << condition << ")";
 }
 
-CheckFailure::~CheckFailure() noexcept(false) {
-  throw Error(where_, stream_.str());
-}
+CheckFailure::~CheckFailure() noexcept(false) { throw Error(where_, stream_.str()); }
 
 }  // namespace internal
 }  // namespace anfis

@@ -36,7 +36,8 @@ std::string FormatNumber(double v) {
 }
 
 // nlohmann::json reports a number literal that overflows a double (1e999) as out_of_range 406,
-// with neither a position nor a path, so this SAX pass runs only after such a failure and finds the JSON pointer and line of the literal.
+// with neither a position nor a path, so this SAX pass runs only after such a failure and finds the
+// JSON pointer and line of the literal.
 class OverflowLocator : public nlohmann::json_sax<nlohmann::json> {
  public:
   explicit OverflowLocator(const std::string& text) : text_(text) {}
@@ -123,8 +124,7 @@ JsonCursor JsonCursor::Parse(const std::string& text, const std::string& source)
         ++column;
       }
     }
-    throw Error(source + ":" + std::to_string(line) + ":" + std::to_string(column),
-                "invalid JSON");
+    throw Error(source + ":" + std::to_string(line) + ":" + std::to_string(column), "invalid JSON");
   } catch (const nlohmann::json::out_of_range&) {
     OverflowLocator locator(text);
     nlohmann::json::sax_parse(text, &locator);

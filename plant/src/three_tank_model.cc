@@ -1,9 +1,8 @@
 #include "anfis/plant/three_tank_model.h"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <string>
-
-#include <Eigen/Dense>
 
 #include "anfis/core/error.h"
 
@@ -150,8 +149,8 @@ OperatingPoint SolveOperatingPointForH3(const PlantParameters& p, double h3_cm, 
   return op;
 }
 
-OperatingPoint SolveOperatingPointForH3WithU2(const PlantParameters& p, double h3_cm,
-                                              double u1_pct, const PlantInput& extra) {
+OperatingPoint SolveOperatingPointForH3WithU2(const PlantParameters& p, double h3_cm, double u1_pct,
+                                              const PlantInput& extra) {
   PlantInput in = extra;
   in.cv1_flow_cm3_s = p.k1_cm3_per_pct_s * u1_pct;
   const double q3 = OrificeFlow(p.beta3 * p.a3_cm2, p.gravity_cm_s2, h3_cm);

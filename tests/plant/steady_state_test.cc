@@ -1,8 +1,8 @@
 // Steady states of eq. (1) from the solver, checked against the closed-form chain solution and
 // against the paper's Table 2 and results scenario.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "anfis/core/error.h"
 #include "anfis/plant/plant_parameters.h"

@@ -7,9 +7,8 @@
 #pragma once
 
 #include <array>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace anfis {
 class JsonCursor;
@@ -19,13 +18,13 @@ namespace anfis::plant {
 
 struct PlantParameters {
   std::array<double, 3> tank_area_cm2{615.7522, 615.7522, 615.7522};  // A1, A2, A3
-  double tank_height_cm = 60.0;  // levels are clamped to [0, height]; above it the tank spills
-  double a12_cm2 = 1.2272;       // pipe T1-T2 (through V12)
-  double a23_cm2 = 1.2272;       // pipe T2-T3 (through V23)
-  double a3_cm2 = 1.2272;        // outlet of T3 (through V3)
-  double beta12 = 0.9;           // valve ratio of V12
-  double beta23 = 0.8;           // valve ratio of V23
-  double beta3 = 0.3;            // valve ratio of V3
+  double tank_height_cm = 60.0;     // levels are clamped to [0, height]; above it the tank spills
+  double a12_cm2 = 1.2272;          // pipe T1-T2 (through V12)
+  double a23_cm2 = 1.2272;          // pipe T2-T3 (through V23)
+  double a3_cm2 = 1.2272;           // outlet of T3 (through V3)
+  double beta12 = 0.9;              // valve ratio of V12
+  double beta23 = 0.8;              // valve ratio of V23
+  double beta3 = 0.3;               // valve ratio of V3
   double k1_cm3_per_pct_s = 1.362;  // CV1 flow per % opening (into T1)
   double k2_cm3_per_pct_s = 1.362;  // CV2 flow per % opening (into T3)
   double gravity_cm_s2 = 981.0;

@@ -21,14 +21,14 @@ using Levels = std::array<double, 3>;  // h1, h2, h3 in cm
 struct PlantInput {
   double cv1_flow_cm3_s = 0;  // into tank 1 (k1 * CV1 position, 0 when pump P1 is off)
   double cv2_flow_cm3_s = 0;  // into tank 3 (k2 * CV2 position)
-  std::array<double, 3> extra_inflow_cm3_s{0, 0, 0};  // inflow disturbances
+  std::array<double, 3> extra_inflow_cm3_s{0, 0, 0};    // inflow disturbances
   std::array<bool, 3> drain_open{false, false, false};  // V5, V6, V7
 };
 
 struct TankFlows {
-  double q12 = 0;  // T1 -> T2 (negative when it flows back)
-  double q23 = 0;  // T2 -> T3
-  double q3 = 0;   // T3 -> sump
+  double q12 = 0;                         // T1 -> T2 (negative when it flows back)
+  double q23 = 0;                         // T2 -> T3
+  double q3 = 0;                          // T3 -> sump
   std::array<double, 3> drain{0, 0, 0};   // through V5-V7
   std::array<double, 3> inflow{0, 0, 0};  // everything entering each tank from outside
 };
@@ -60,7 +60,7 @@ OperatingPoint SolveOperatingPointForH3(const PlantParameters& p, double h3_cm, 
                                         const PlantInput& extra = {});
 
 // Same, solving for u2 with u1 fixed (the reconfigured loop, eq. (24)).
-OperatingPoint SolveOperatingPointForH3WithU2(const PlantParameters& p, double h3_cm,
-                                              double u1_pct, const PlantInput& extra = {});
+OperatingPoint SolveOperatingPointForH3WithU2(const PlantParameters& p, double h3_cm, double u1_pct,
+                                              const PlantInput& extra = {});
 
 }  // namespace anfis::plant

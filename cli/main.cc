@@ -1,0 +1,45 @@
+// anfis: rig data -> trained ANFIS observers -> firmware fault-detection code.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "anfis/core/error.h"
+#include "anfis/core/version.h"
+#include "command.h"
+
+namespace anfis::cli {
+
+void PlantOption::Add(CLI::App& cmd) {
+  cmd.add_option("--plant", path, "plant parameter file (JSON)")->capture_default_str();
+}
+
+}  // namespace anfis::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"anfis: ANFIS observers and fault detection for the three-tank level process"};
+  app.set_version_flag("--version", std::string("anfis ") + anfis::Version());
+  app.require_subcommand(1);
+  anfis::cli::RegisterSteadyState(app);
+  anfis::cli::RegisterLinearize(app);
+  anfis::cli::RegisterSimulate(app);
+  anfis::cli::RegisterExcite(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const anfis::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

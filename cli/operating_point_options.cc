@@ -1,0 +1,41 @@
+#include "operating_point_options.h"
+
+#include <cstdio>
+
+#include "anfis/core/error.h"
+
+namespace anfis::cli {
+
+void OperatingPointOptions::Add(CLI::App& cmd) {
+  cmd.add_option("--u1", u1_pct, "CV1 command (%)")->check(CLI::Range(0.0, 100.0));
+  cmd.add_option("--u2", u2_pct, "CV2 command (%); default 10 with --h3")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd.add_option("--h3", h3_cm, "tank 3 level to hold (cm)")->check(CLI::Range(0.0, 1000.0));
+}
+
+plant::OperatingPoint OperatingPointOptions::Solve(const plant::PlantParameters& p) const {
+  if (h3_cm) {
+    if (u1_pct && u2_pct) throw Error("--h3", "give at most one of --u1 and --u2 with --h3");
+    if (u1_pct) return plant::SolveOperatingPointForH3WithU2(p, *h3_cm, *u1_pct);
+    return plant::SolveOperatingPointForH3(p, *h3_cm, u2_pct.value_or(10.0));
+  }
+  if (!u1_pct) throw Error("--u1", "give --u1 (and optionally --u2), or --h3");
+  return plant::SolveSteadyState(p, *u1_pct, u2_pct.value_or(0.0));
+}
+
+std::string FormatOperatingPoint(const plant::PlantParameters& p, const plant::OperatingPoint& op) {
+  plant::PlantInput in;
+  in.cv1_flow_cm3_s = p.k1_cm3_per_pct_s * op.u1_pct;
+  in.cv2_flow_cm3_s = p.k2_cm3_per_pct_s * op.u2_pct;
+  const plant::TankFlows f = plant::ComputeFlows(p, op.h, in);
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "  h1 = %8.4f cm    h2 = %8.4f cm    h3 = %8.4f cm\n"
+                "  u1 = %8.4f %%     u2 = %8.4f %%\n"
+                "  q_cv1 = %.4f  q12 = %.4f  q23 = %.4f  q_cv2 = %.4f  q3 = %.4f cm^3/s\n",
+                op.h[0], op.h[1], op.h[2], op.u1_pct, op.u2_pct, in.cv1_flow_cm3_s, f.q12, f.q23,
+                in.cv2_flow_cm3_s, f.q3);
+  return buf;
+}
+
+}  // namespace anfis::cli

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Regenerates the default data set in data/ (or in the folder given as $2) from fixed seeds.
+# The output is byte-identical on every run: `scripts/check-data.sh` compares it with data/.
+set -euo pipefail
+anfis=${1:?usage: make-data.sh <anfis binary> [out dir]}
+out=${2:-data}
+mkdir -p "$out"
+
+# name seed duration_s: three training logs, one validation log (structure search), one held-out
+# test log. Every log starts empty with both valves closed (ExcitationOptions defaults).
+while read -r name seed duration; do
+  "$anfis" excite --quiet --seed "$seed" --duration "$duration" --decimals 4 \
+    -o "$out/$name.csv"
+done <<'LIST'
+openloop-train-seed1 1 10800
+openloop-train-seed2 2 10800
+openloop-train-seed3 3 10800
+openloop-validation-seed101 101 10800
+openloop-test-seed201 201 10800
+LIST
+echo "make-data: wrote $(ls "$out"/openloop-*.csv | wc -l) logs to $out/"

@@ -1,0 +1,139 @@
+// The `anfis` binary end to end: exit codes (0 ok, 1 failure, 2 usage), error messages that say
+// where, files written completely or not at all, reproducible output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "anfis/core/atomic_file.h"
+#include "anfis/core/log.h"
+
+namespace anfis {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("anfis_cli_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result Run(const std::string& args) {
+    const std::string out = (dir_ / "stdout").string(), err = (dir_ / "stderr").string();
+    const std::string cmd = std::string(ANFIS_CLI) + " " + args + " >" + out + " 2>" + err;
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = ReadFile(out);
+    r.err = ReadFile(err);
+    return r;
+  }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+
+  fs::path dir_;
+};
+
+TEST_F(CliTest, HelpAndUsageErrors) {
+  EXPECT_EQ(Run("--help").code, 0);
+  EXPECT_EQ(Run("steady-state --help").code, 0);
+  EXPECT_EQ(Run("").code, 2);  // no subcommand
+  EXPECT_EQ(Run("steady-state --no-such-flag").code, 2);
+  EXPECT_EQ(Run("steady-state --u1 150").code, 2);  // out of range
+  const Result r = Run("simulate");                 // missing positional
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("scenario"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, SteadyStateHoldsTheSetPoint) {
+  const Result r = Run("steady-state --h3 20 --u2 10 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double h1 = j["h_cm"][0], h2 = j["h_cm"][1], h3 = j["h_cm"][2];
+  const double u1 = j["u1_pct"], u2 = j["u2_pct"];
+  EXPECT_DOUBLE_EQ(h3, 20.0);
+  EXPECT_DOUBLE_EQ(u2, 10.0);
+  // Independent mass balance with Table 1 and k = 1.362: every flow equals the one before.
+  const double g2 = 2 * 981.0, a = 1.2272, k = 1.362;
+  const double q12 = 0.9 * a * std::sqrt(g2 * (h1 - h2));
+  const double q23 = 0.8 * a * std::sqrt(g2 * (h2 - h3));
+  const double q3 = 0.3 * a * std::sqrt(g2 * h3);
+  EXPECT_NEAR(q12, k * u1, 1e-9);
+  EXPECT_NEAR(q23, q12, 1e-9);
+  EXPECT_NEAR(q3, q23 + k * u2, 1e-9);
+}
+
+TEST_F(CliTest, BadPlantFileNamesTheJsonPath) {
+  std::string text = ReadFile("models/plant/ttilp.json");
+  const std::string key = "\"k1_cm3_per_pct_s\": 1.362";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "\"k1_cm3_per_pct_s\": -1");
+  WriteFileAtomically(Path("bad.json"), text);
+  const Result r = Run("steady-state --u1 50 --plant " + Path("bad.json"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("bad.json: /k1_cm3_per_pct_s"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+}
+
+TEST_F(CliTest, LinearizeMatchesEquationFour) {
+  const Result r = Run("linearize --h3 20 --u2 10 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double T12 = j["time_constants_s"]["T12"], T3 = j["time_constants_s"]["T3"];
+  EXPECT_NEAR(static_cast<double>(j["A"][0][0]), -1.0 / T12, 1e-12);
+  EXPECT_NEAR(static_cast<double>(j["A"][0][1]), 1.0 / T12, 1e-12);
+  EXPECT_NEAR(static_cast<double>(j["B"][0][0]), 1.362 / 615.7522, 1e-12);  // k1 / A1
+  EXPECT_NEAR(static_cast<double>(j["B"][2][1]), 1.362 / 615.7522, 1e-12);  // k2 / A3
+  // T3 = A3 / (beta3 a3) sqrt(2 H3 / g), eq. (4).
+  EXPECT_NEAR(T3, 615.7522 / (0.3 * 1.2272) * std::sqrt(2 * 20.0 / 981.0), 1e-9);
+}
+
+TEST_F(CliTest, SimulateWritesAStrictLogAndSidecar) {
+  const std::string out = Path("trace.csv");
+  const Result r = Run("simulate models/scenarios/paper-results.json -q -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Log log = ReadLogCsv(out);
+  EXPECT_GT(log.rows(), 100u);
+  EXPECT_TRUE(fs::exists(SidecarPath(out)));
+}
+
+TEST_F(CliTest, SimulateBadScenarioSaysWhere) {
+  WriteFileAtomically(Path("s.json"),
+                      "{\n  \"schema\": \"anfis.scenario/1\",\n  \"bogus\": 1\n}\n");
+  const Result r = Run("simulate " + Path("s.json"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("s.json: /bogus"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, ExciteIsReproducibleAndNeverClobbersAGoodLog) {
+  const std::string a = Path("a.csv"), b = Path("b.csv");
+  ASSERT_EQ(Run("excite -q --seed 7 --duration 600 -o " + a).code, 0);
+  ASSERT_EQ(Run("excite -q --seed 7 --duration 600 -o " + b).code, 0);
+  EXPECT_EQ(ReadFile(a), ReadFile(b));
+  EXPECT_EQ(ReadFile(SidecarPath(a)), ReadFile(SidecarPath(b)));
+  ASSERT_EQ(Run("excite -q --seed 8 --duration 600 -o " + b).code, 0);
+  EXPECT_NE(ReadFile(a), ReadFile(b));
+  // A failing run (hold-min > hold-max) leaves the existing log as it was.
+  const std::string before = ReadFile(a);
+  const Result r = Run("excite -q --seed 9 --duration 600 --hold-min 500 --hold-max 100 -o " + a);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(ReadFile(a), before);
+}
+
+}  // namespace
+}  // namespace anfis
