@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "anfis/core/error.h"
 #include "anfis/core/log.h"
@@ -40,6 +41,24 @@ void PrintTable(const Log& trace, double every_s) {
   }
 }
 
+// The rig log columns, then the requested ones in trace order; an unknown name is an error.
+Log SelectColumns(const Log& trace, const std::vector<std::string>& wanted) {
+  for (const std::string& name : wanted) {
+    if (trace.IndexOf(name) < 0) throw Error("--columns", "no trace column \"" + name + "\"");
+  }
+  Log out;
+  for (size_t c = 0; c < trace.columns.size(); ++c) {
+    const std::string& name = trace.columns[c];
+    bool keep = false;
+    for (const std::string& r : RigLogColumns()) keep = keep || r == name;
+    for (const std::string& w : wanted) keep = keep || w == name;
+    if (!keep) continue;
+    out.columns.push_back(name);
+    out.values.push_back(trace.values[c]);
+  }
+  return out;
+}
+
 }  // namespace
 
 void RegisterSimulate(CLI::App& app) {
@@ -48,6 +67,7 @@ void RegisterSimulate(CLI::App& app) {
     std::string out;
     double table_every_s = 0;
     int decimals = 6;
+    std::vector<std::string> columns;
     bool quiet = false;
   };
   auto args = std::make_shared<Args>();
@@ -61,18 +81,23 @@ void RegisterSimulate(CLI::App& app) {
   cmd->add_option("--decimals", args->decimals, "decimals per CSV cell (-1: exact round trip)")
       ->check(CLI::Range(-1, 17))
       ->capture_default_str();
+  cmd->add_option("--columns", args->columns,
+                  "write only these trace columns (comma-separated; t_s and the rig log columns are "
+                  "always kept)")
+      ->delimiter(',');
   cmd->add_flag("-q,--quiet", args->quiet, "print only the summary");
   cmd->callback([args] {
     const plant::Scenario scenario = plant::LoadScenario(args->scenario);
     plant::ScenarioSummary summary;
     const Log trace = plant::RunScenario(scenario, &summary);
     if (!args->out.empty()) {
+      const Log written = args->columns.empty() ? trace : SelectColumns(trace, args->columns);
       LogSidecar sidecar = MakeLogSidecar(
-          trace, "simulator",
+          written, "simulator",
           "scenario " + scenario.name + " (" + args->scenario + "): " + scenario.description);
       sidecar.seed = scenario.sim.seed;
       sidecar.plant_parameters = plant::PlantParametersToJson(scenario.plant);
-      WriteLogWithSidecar(args->out, trace, sidecar, LogWriteOptions{args->decimals});
+      WriteLogWithSidecar(args->out, written, sidecar, LogWriteOptions{args->decimals});
     }
     std::printf("%s\n", summary.BriefReport().c_str());
     if (!args->quiet) {

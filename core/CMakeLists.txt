@@ -12,3 +12,5 @@ target_compile_definitions(anfis_core PRIVATE ANFIS_VERSION="${PROJECT_VERSION}"
 # Further core sources, one fragment each (ANFIS model format, log sidecar).
 include(${CMAKE_CURRENT_SOURCE_DIR}/model.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sidecar.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/observer.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/progress.cmake OPTIONAL)

@@ -18,4 +18,12 @@ openloop-train-seed3 3 10800
 openloop-validation-seed101 101 10800
 openloop-test-seed201 201 10800
 LIST
-echo "make-data: wrote $(ls "$out"/openloop-*.csv | wc -l) logs to $out/"
+# Held-out closed-loop logs (set point changes, each CV1 fault with a hand reconfiguration), for
+# evaluating the observers on data unlike their open-loop training data.
+for scenario in models/scenarios/heldout/*.json; do
+  name=$(basename "$scenario" .json)
+  "$anfis" simulate "$scenario" --quiet --decimals 4 \
+    --columns h1_true_cm,h2_true_cm,h3_true_cm,r_h3_cm,cv1_fault,control_mode \
+    -o "$out/$name.csv" > /dev/null
+done
+echo "make-data: wrote $(ls "$out"/*.csv | wc -l) logs to $out/"

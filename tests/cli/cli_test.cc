@@ -112,6 +112,19 @@ TEST_F(CliTest, SimulateWritesAStrictLogAndSidecar) {
   EXPECT_TRUE(fs::exists(SidecarPath(out)));
 }
 
+TEST_F(CliTest, SimulateKeepsTheRigColumnsAndTheChosenOnes) {
+  const std::string out = Path("trace.csv");
+  ASSERT_EQ(Run("simulate models/scenarios/paper-results.json -q --columns h3_true_cm -o " + out).code,
+            0);
+  const Log log = ReadLogCsv(out);
+  std::vector<std::string> expected = RigLogColumns();
+  expected.push_back("h3_true_cm");
+  EXPECT_EQ(log.columns, expected);
+  const Result bad = Run("simulate models/scenarios/paper-results.json -q --columns nope -o " + out);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--columns"), std::string::npos) << bad.err;
+}
+
 TEST_F(CliTest, SimulateBadScenarioSaysWhere) {
   WriteFileAtomically(Path("s.json"),
                       "{\n  \"schema\": \"anfis.scenario/1\",\n  \"bogus\": 1\n}\n");
