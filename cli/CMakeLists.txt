@@ -4,7 +4,8 @@ add_executable(anfis
   steady_state.cc
   linearize.cc
   simulate.cc
-  excite.cc)
+  excite.cc
+  plot.cc)
 target_include_directories(anfis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anfis PRIVATE anfis_plant_excitation anfis_plant_sim anfis_plant_control
                                      anfis_plant_model anfis_core CLI11::CLI11)

@@ -6,6 +6,7 @@
 #include "anfis/core/error.h"
 #include "anfis/core/version.h"
 #include "command.h"
+#include "plot_command.h"
 
 namespace anfis::cli {
 
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   anfis::cli::RegisterLinearize(app);
   anfis::cli::RegisterSimulate(app);
   anfis::cli::RegisterExcite(app);
+  anfis::cli::RegisterPlot(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
