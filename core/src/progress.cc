@@ -29,11 +29,12 @@ size_t DisplayWidth(const std::string& text) {
   return width;
 }
 
-void AppendPadded(std::string* out, const std::string& cell, size_t width, Table::Align align) {
+void AppendPadded(std::string* out, const std::string& cell, size_t width,
+                  SummaryTable::Align align) {
   const size_t pad = width - DisplayWidth(cell);
-  if (align == Table::Align::kRight) out->append(pad, ' ');
+  if (align == SummaryTable::Align::kRight) out->append(pad, ' ');
   out->append(cell);
-  if (align == Table::Align::kLeft) out->append(pad, ' ');
+  if (align == SummaryTable::Align::kLeft) out->append(pad, ' ');
 }
 
 void TrimTrailingBlanks(std::string* line) {
@@ -216,33 +217,33 @@ void ProgressReporter::Finish(const std::string& message) {
   }
 }
 
-// --- Table.
+// --- SummaryTable.
 
-Table::Table(std::vector<Column> columns) : columns_(std::move(columns)) {
-  if (columns_.empty()) throw Error("Table", "a table needs at least one column");
+SummaryTable::SummaryTable(std::vector<Column> columns) : columns_(std::move(columns)) {
+  if (columns_.empty()) throw Error("summary table", "a table needs at least one column");
   for (const Column& c : columns_) {
     if (c.header.find_first_of("\r\n") != std::string::npos) {
-      throw Error("Table", "header '" + c.header + "' contains a line break");
+      throw Error("summary table", "header '" + c.header + "' contains a line break");
     }
   }
 }
 
-void Table::AddRow(std::vector<std::string> cells) {
+void SummaryTable::AddRow(std::vector<std::string> cells) {
   if (cells.size() != columns_.size()) {
-    throw Error("Table", "row " + std::to_string(rows_.size() + 1) + " has " +
-                             std::to_string(cells.size()) + " cells, the table has " +
-                             std::to_string(columns_.size()) + " columns");
+    throw Error("summary table", "row " + std::to_string(rows_.size() + 1) + " has " +
+                                     std::to_string(cells.size()) + " cells, the table has " +
+                                     std::to_string(columns_.size()) + " columns");
   }
   for (const std::string& cell : cells) {
     if (cell.find_first_of("\r\n") != std::string::npos) {
-      throw Error("Table",
+      throw Error("summary table",
                   "row " + std::to_string(rows_.size() + 1) + ": a cell contains a line break");
     }
   }
   rows_.push_back(std::move(cells));
 }
 
-std::vector<size_t> Table::Widths() const {
+std::vector<size_t> SummaryTable::Widths() const {
   std::vector<size_t> widths(columns_.size());
   for (size_t c = 0; c < columns_.size(); ++c) {
     widths[c] = DisplayWidth(columns_[c].header);
@@ -251,7 +252,7 @@ std::vector<size_t> Table::Widths() const {
   return widths;
 }
 
-std::string Table::Format() const {
+std::string SummaryTable::Format() const {
   const std::vector<size_t> widths = Widths();
   std::string out;
   auto append_line = [&](const std::vector<std::string>& cells) {
@@ -275,7 +276,7 @@ std::string Table::Format() const {
   return out;
 }
 
-std::string Table::FormatMarkdown() const {
+std::string SummaryTable::FormatMarkdown() const {
   std::vector<size_t> widths = Widths();
   // A Markdown rule cell needs at least three characters ("--:").
   for (size_t& w : widths) w = std::max<size_t>(w, 3);
@@ -302,7 +303,7 @@ std::string Table::FormatMarkdown() const {
   return out;
 }
 
-void Table::Print(FILE* stream) const {
+void SummaryTable::Print(FILE* stream) const {
   if (stream == nullptr) stream = stderr;
   std::fputs(Format().c_str(), stream);
   std::fflush(stream);

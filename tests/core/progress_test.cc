@@ -264,13 +264,13 @@ TEST(ProgressOptionsTest, RejectsNonsense) {
   EXPECT_THROW(ProgressReporter("x", 1, o), Error);
 }
 
-Table ObserverTable() {
-  Table table({{"observer", Table::Align::kLeft},
-               {"rules"},
-               {"params"},
-               {"train RMSE (cm)"},
-               {"free-run RMSE (cm)"},
-               {"time"}});
+SummaryTable ObserverTable() {
+  SummaryTable table({{"observer", SummaryTable::Align::kLeft},
+                      {"rules"},
+                      {"params"},
+                      {"train RMSE (cm)"},
+                      {"free-run RMSE (cm)"},
+                      {"time"}});
   table.AddRow({"x12", "20", "200", FormatFixed(0.01234, 4), FormatFixed(0.412, 4), "3.2 s"});
   table.AddRow({"x̂23", "8", "80", FormatFixed(0.5, 4), FormatFixed(12.25, 4), "1 min 02 s"});
   table.AddRow({"x31_long_name", "112", "1456", FormatFixed(0.1, 4), FormatFixed(0.6, 4), "24 s"});
@@ -319,16 +319,16 @@ TEST(TableTest, MarkdownMarksRightAlignedColumns) {
 
 TEST(TableTest, PrintWritesTheFormattedTable) {
   Capture capture;
-  const Table table = ObserverTable();
+  const SummaryTable table = ObserverTable();
   table.Print(capture.stream());
   EXPECT_EQ(capture.Text(), table.Format());
 }
 
 TEST(TableTest, RejectsRaggedRows) {
-  Table table({{"a"}, {"b"}});
+  SummaryTable table({{"a"}, {"b"}});
   EXPECT_THROW(table.AddRow({"1"}), Error);
   EXPECT_THROW(table.AddRow({"1", "2\n3"}), Error);
-  EXPECT_THROW(Table({}), Error);
+  EXPECT_THROW(SummaryTable({}), Error);
   table.AddRow({"1", "2"});
   EXPECT_EQ(table.rows(), 1u);
 }

@@ -17,7 +17,7 @@
 // running in parallel share one reporter (total = the sum of their steps, the detail naming the
 // job): two reporters redrawing the same terminal line would overwrite each other.
 //
-// Table formats fixed-width columns with a header and a rule, left-aligned text and
+// SummaryTable formats fixed-width columns with a header and a rule, left-aligned text and
 // right-aligned numbers, so that numbers printed with the same decimals line up on the point.
 #pragma once
 
@@ -122,7 +122,7 @@ class ProgressReporter {
 // four significant decimals; a negative check RMSE means "no checking data" and is left out).
 std::string TrainingDetail(double train_rmse, double check_rmse);
 
-class Table {
+class SummaryTable {
  public:
   enum class Align { kLeft, kRight };
   struct Column {
@@ -131,7 +131,7 @@ class Table {
   };
 
   // Throws Error when there are no columns.
-  explicit Table(std::vector<Column> columns);
+  explicit SummaryTable(std::vector<Column> columns);
 
   // Throws Error when cells.size() != number of columns or a cell contains a line break.
   void AddRow(std::vector<std::string> cells);
