@@ -5,8 +5,11 @@ add_executable(anfis
   linearize.cc
   simulate.cc
   excite.cc
-  plot.cc)
+  plot.cc
+  fit.cc
+  train.cc
+  eval.cc)
 target_include_directories(anfis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(anfis PRIVATE anfis_plant_excitation anfis_plant_sim anfis_plant_control
+target_link_libraries(anfis PRIVATE anfis_trainer anfis_plant_excitation anfis_plant_sim anfis_plant_control
                                      anfis_plant_model anfis_core CLI11::CLI11)
 anfis_target_defaults(anfis)

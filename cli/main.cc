@@ -6,7 +6,10 @@
 #include "anfis/core/error.h"
 #include "anfis/core/version.h"
 #include "command.h"
+#include "fit_command.h"
+#include "eval_command.h"
 #include "plot_command.h"
+#include "train_command.h"
 
 namespace anfis::cli {
 
@@ -25,6 +28,9 @@ int main(int argc, char** argv) {
   anfis::cli::RegisterSimulate(app);
   anfis::cli::RegisterExcite(app);
   anfis::cli::RegisterPlot(app);
+  anfis::cli::RegisterFit(app);
+  anfis::cli::RegisterTrain(app);
+  anfis::cli::RegisterEval(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

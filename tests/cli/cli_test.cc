@@ -148,5 +148,55 @@ TEST_F(CliTest, ExciteIsReproducibleAndNeverClobbersAGoodLog) {
   EXPECT_EQ(ReadFile(a), before);
 }
 
+TEST_F(CliTest, TrainWritesObserverModelsAndAReport) {
+  const std::string log = Path("train.csv"), check = Path("check.csv");
+  ASSERT_EQ(Run("excite -q --seed 11 --duration 1500 -o " + log).code, 0);
+  ASSERT_EQ(Run("excite -q --seed 12 --duration 900 -o " + check).code, 0);
+  const Result r = Run("train -q --only x23 --log " + log + " --check " + check + " --out " +
+                       dir_.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string model = ReadFile(Path("x23.json"));
+  const auto j = nlohmann::json::parse(model);
+  EXPECT_EQ(j["kind"], "observer");
+  EXPECT_EQ(j["output"], "h2_cm");
+  EXPECT_TRUE(fs::exists(Path("training-report.md")));
+  const auto report = nlohmann::json::parse(ReadFile(Path("training-report.json")));
+  ASSERT_EQ(report.size(), 1u);
+  EXPECT_LT(static_cast<double>(report[0]["train_rmse_cm"]), 1.0);  // cm, one step ahead
+  // Same data and options: byte-identical model.
+  fs::create_directories(Path("again"));
+  ASSERT_EQ(Run("train -q --only x23 --log " + log + " --check " + check + " --out " +
+                Path("again")).code,
+            0);
+  EXPECT_EQ(ReadFile(Path("again/x23.json")), model);
+}
+
+TEST_F(CliTest, TrainRejectsASpecWithAnUnknownSignalBeforeTraining) {
+  const std::string log = Path("train.csv");
+  ASSERT_EQ(Run("excite -q --seed 11 --duration 300 -o " + log).code, 0);
+  std::string spec = ReadFile("models/observers.json");
+  const std::string key = "\"signal\": \"h3_cm\"";
+  ASSERT_NE(spec.find(key), std::string::npos);
+  spec.replace(spec.find(key), key.size(), "\"signal\": \"h4_cm\"");
+  WriteFileAtomically(Path("spec.json"), spec);
+  const Result r = Run("train -q --config " + Path("spec.json") + " --log " + log + " --out " +
+                       dir_.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("h4_cm"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Path("x12.json")));
+}
+
+TEST_F(CliTest, FitMackeyGlassPrintsBothErrors) {
+  const std::string trn = "../shared/benchmarks/mackey-glass/jang-example4-data.trn";
+  const std::string chk = "../shared/benchmarks/mackey-glass/jang-example4-data.chk";
+  if (!fs::exists(trn)) GTEST_SKIP() << "no " << trn;
+  const Result r = Run("fit -q --train " + trn + " --check " + chk +
+                       " --mfs 2 --iterations 10 -o " + Path("mg.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("check RMSE"), std::string::npos) << r.out;
+  EXPECT_EQ(Run("fit -q --train " + trn + " --mfs 2 --output nope -o " + Path("x.json")).code, 1);
+  EXPECT_EQ(Run("fit -q --train " + trn + " -o " + Path("x.json")).code, 1);  // neither --mfs nor --radius
+}
+
 }  // namespace
 }  // namespace anfis

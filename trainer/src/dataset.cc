@@ -30,6 +30,21 @@ Dataset Dataset::FromTable(const Eigen::MatrixXd& table, std::vector<std::string
   return data;
 }
 
+Dataset Dataset::FromRegressionData(const RegressionData& data) {
+  if (data.x.size() != data.num_rows * data.num_inputs || data.y.size() != data.num_rows ||
+      data.input_names.size() != data.num_inputs) {
+    throw Error("Dataset::FromRegressionData", "inconsistent sizes");
+  }
+  Dataset out;
+  out.input_names = data.input_names;
+  out.output_name = data.target_name;
+  out.x = Eigen::Map<const RowMatrix>(data.x.data(), static_cast<Eigen::Index>(data.num_rows),
+                                      static_cast<Eigen::Index>(data.num_inputs));
+  out.y =
+      Eigen::Map<const Eigen::VectorXd>(data.y.data(), static_cast<Eigen::Index>(data.num_rows));
+  return out;
+}
+
 void Dataset::Validate(const std::string& where) const {
   if (x.rows() == 0 || x.cols() == 0) throw Error(where, "the data set is empty");
   if (y.size() != x.rows()) {

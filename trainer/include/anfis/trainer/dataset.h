@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "anfis/core/table.h"
+
 namespace anfis::trainer {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -28,6 +30,10 @@ struct Dataset {
   // Builds a data set from a table whose last column is the target. Names default to "x1" ...
   // "xn" and "y" when `names` is empty; otherwise names.size() == table.cols().
   static Dataset FromTable(const Eigen::MatrixXd& table, std::vector<std::string> names = {});
+
+  // The same samples as core's row-major RegressionData (a table's columns, an observer's
+  // series-parallel regressors; core/table.h, core/observer_data.h).
+  static Dataset FromRegressionData(const RegressionData& data);
 
   // Throws anfis::Error(where, ...) on inconsistent sizes, an empty set, missing or duplicate
   // names, or a NaN / infinite value (naming its row and column, rows counted from 1).
