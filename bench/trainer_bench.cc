@@ -2,7 +2,8 @@
 // with Gaussian and bell MFs, the Ceres and Jang premise steps; and one hybrid iteration on
 // N = 10^3 ... 10^6 samples with 20 rules and 4 inputs. Run from the repository root (the data
 // are read from ../shared/benchmarks/mackey-glass/). Counters: train / check RMSE, iterations,
-// peak resident memory (MB, process-wide maximum so far).
+// peak resident memory (MB, process-wide maximum so far). BM_PremiseJacobian: samples/s of the
+// premise Jacobian, analytic against autodiff.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -13,6 +14,8 @@
 #include "anfis/core/random.h"
 #include "anfis/trainer/hybrid_trainer.h"
 #include "anfis/trainer/initialization.h"
+#include "anfis/trainer/least_squares.h"
+#include "anfis/trainer/premise.h"
 
 namespace {
 
@@ -147,6 +150,75 @@ BENCHMARK(BM_HybridIterationScaling)
     ->Range(1000, 1000000)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+// The premise Jacobian alone (residuals and the N x P premise block, EvaluatePremiseJacobian),
+// analytic (runtime/sugeno_gradient.h) against autodiff (ceres::Jet<double, 8>), side by side.
+// Args {model, jacobian (0 analytic, 1 autodiff), threads}; model 0: an observer-sized scatter
+// model, 20 rules x 5 inputs, Gaussian (200 premise parameters), 30000 samples of a smooth map;
+// 1 / 2: Mackey-Glass, 2 MFs per input (16 rules x 4 inputs), Gaussian (16 parameters) / bell
+// (24), on Jang's 500 training samples. Counter items_per_second = samples/s.
+void BM_PremiseJacobian(benchmark::State& state) {
+  using anfis::trainer::PremiseJacobian;
+  const int64_t which = state.range(0);
+  Dataset data;
+  AnfisModel model;
+  if (which == 0) {
+    anfis::Random rng(43);
+    data.input_names = {"a", "b", "c", "d", "e"};
+    data.output_name = "y";
+    data.x.resize(30000, 5);
+    data.y.resize(30000);
+    for (Eigen::Index k = 0; k < data.x.rows(); ++k) {
+      for (Eigen::Index i = 0; i < 5; ++i) data.x(k, i) = rng.Uniform();
+      data.y(k) =
+          std::sin(3 * data.x(k, 0)) * data.x(k, 1) + data.x(k, 2) * data.x(k, 3) - data.x(k, 4);
+    }
+    model = AnfisModel::Scatter(
+        {{"a", "", 0}, {"b", "", 0}, {"c", "", 0}, {"d", "", 0}, {"e", "", 0}}, 20);
+    anfis::Random centres(8);
+    for (size_t r = 0; r < 20; ++r) {
+      for (size_t i = 0; i < 5; ++i)
+        model.set_mf(i, r, MembershipFunction::Gaussian(centres.Uniform(), 0.3));
+    }
+    anfis::trainer::FitConsequents(data, anfis::trainer::LeastSquaresOptions{}, &model);
+  } else {
+    const MackeyGlass& mg = Data();
+    if (!mg.ok) {
+      state.SkipWithError("../shared/benchmarks/mackey-glass/ not found (run from the repo root)");
+      return;
+    }
+    data = mg.train;
+    GridOptions grid;
+    grid.mfs_per_input = {2};
+    grid.mf_kind = KindOf(which - 1);
+    model = anfis::trainer::InitGrid(data, grid);
+  }
+  const PremiseJacobian method =
+      state.range(1) == 0 ? PremiseJacobian::kAnalytic : PremiseJacobian::kAutodiff;
+  Eigen::VectorXd residuals;
+  anfis::trainer::RowMatrix jacobian;
+  for (auto _ : state) {
+    anfis::trainer::EvaluatePremiseJacobian(model, data, method, static_cast<int>(state.range(2)),
+                                            2048, &residuals, &jacobian);
+    benchmark::DoNotOptimize(jacobian.data());
+  }
+  state.counters["premise_params"] = static_cast<double>(jacobian.cols());
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) *
+                          static_cast<int64_t>(data.num_samples()));
+}
+BENCHMARK(BM_PremiseJacobian)
+    ->ArgNames({"model", "autodiff", "threads"})
+    ->Args({0, 0, 1})
+    ->Args({0, 1, 1})
+    ->Args({0, 0, 2})
+    ->Args({0, 1, 2})
+    ->Args({1, 0, 1})
+    ->Args({1, 1, 1})
+    ->Args({2, 0, 1})
+    ->Args({2, 1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.5)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -1,6 +1,7 @@
-// Hybrid learning (trainer/hybrid_trainer.h, premise.h): the autodiff premise gradient against a
-// finite difference of the loss, premise steps that lower the loss, selection of the best
-// checking model, divergence handling, determinism across runs and thread counts, bad input.
+// Hybrid learning (trainer/hybrid_trainer.h, premise.h): the analytic and autodiff premise
+// gradients against a finite difference of the loss and each other, premise steps that lower the
+// loss, selection of the best checking model, divergence handling, determinism across runs and
+// thread counts, bad input.
 #include "anfis/trainer/hybrid_trainer.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "anfis/core/error.h"
@@ -56,7 +58,7 @@ bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-TEST(PremiseTest, AutodiffGradientMatchesFiniteDifferenceOfTheLoss) {
+TEST(PremiseTest, AnalyticAndAutodiffGradientsMatchFiniteDifferenceOfTheLoss) {
   Random rng(21);
   const Dataset data = Wave(200, 0.05, &rng);
   for (MembershipKind kind : {MembershipKind::kGaussian, MembershipKind::kGeneralizedBell}) {
@@ -66,20 +68,66 @@ TEST(PremiseTest, AutodiffGradientMatchesFiniteDifferenceOfTheLoss) {
     for (size_t p = 0; p < theta.size(); ++p) theta[p] += 0.03 * rng.Uniform(-1.0, 1.0);
     SetPremiseParameters(theta, &m);
     ASSERT_EQ(theta.size(), kind == MembershipKind::kGaussian ? 12u : 18u);
-    double loss = 0.0;
-    const std::vector<double> g = PremiseLossGradient(m, data, 2, 64, &loss);
-    EXPECT_NEAR(loss, Loss(m, data), 1e-12 * loss);
-    for (size_t p = 0; p < theta.size(); ++p) {
-      const double h = 1e-6;
-      AnfisModel plus = m;
-      AnfisModel minus = m;
-      std::vector<double> t = theta;
-      t[p] += h;
-      SetPremiseParameters(t, &plus);
-      t[p] -= 2 * h;
-      SetPremiseParameters(t, &minus);
-      const double fd = (Loss(plus, data) - Loss(minus, data)) / (2 * h);
-      EXPECT_NEAR(g[p], fd, 1e-6 * std::max(1.0, std::abs(fd))) << "parameter " << p;
+    for (PremiseJacobian method : {PremiseJacobian::kAnalytic, PremiseJacobian::kAutodiff}) {
+      double loss = 0.0;
+      const std::vector<double> g = PremiseLossGradient(m, data, 2, 64, &loss, method);
+      EXPECT_NEAR(loss, Loss(m, data), 1e-12 * loss);
+      for (size_t p = 0; p < theta.size(); ++p) {
+        const double h = 1e-6;
+        AnfisModel plus = m;
+        AnfisModel minus = m;
+        std::vector<double> t = theta;
+        t[p] += h;
+        SetPremiseParameters(t, &plus);
+        t[p] -= 2 * h;
+        SetPremiseParameters(t, &minus);
+        const double fd = (Loss(plus, data) - Loss(minus, data)) / (2 * h);
+        EXPECT_NEAR(g[p], fd, 1e-6 * std::max(1.0, std::abs(fd))) << "parameter " << p;
+      }
+    }
+  }
+}
+
+TEST(PremiseTest, AnalyticJacobianMatchesAutodiff) {
+  Random rng(28);
+  const Dataset data = Wave(150, 0.05, &rng);
+  for (MembershipKind kind : {MembershipKind::kGaussian, MembershipKind::kGeneralizedBell}) {
+    AnfisModel m = Initial(data, kind);
+    std::vector<double> theta = GetPremiseParameters(m);
+    for (size_t p = 0; p < theta.size(); ++p) theta[p] += 0.03 * rng.Uniform(-1.0, 1.0);
+    SetPremiseParameters(theta, &m);
+    Eigen::VectorXd ra, rd;
+    RowMatrix ja, jd;
+    EvaluatePremiseJacobian(m, data, PremiseJacobian::kAnalytic, 2, 64, &ra, &ja);
+    EvaluatePremiseJacobian(m, data, PremiseJacobian::kAutodiff, 2, 64, &rd, &jd);
+    ASSERT_EQ(ja.cols(), static_cast<Eigen::Index>(theta.size()));
+    EXPECT_LE((ra - rd).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LE((ja - jd).cwiseAbs().maxCoeff(), 1e-12 * jd.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(PremiseTest, AnalyticAndAutodiffTrainingGiveTheSameModel) {
+  Random rng(29);
+  const Dataset train = Wave(400, 0.05, &rng);
+  const Dataset check = Wave(200, 0.05, &rng);
+  for (MembershipKind kind : {MembershipKind::kGaussian, MembershipKind::kGeneralizedBell}) {
+    std::vector<AnfisModel> models;
+    for (PremiseJacobian method : {PremiseJacobian::kAnalytic, PremiseJacobian::kAutodiff}) {
+      AnfisModel m = Initial(train, kind);
+      TrainOptions options;
+      options.premise_jacobian = method;
+      options.max_iterations = 4;
+      options.patience = 5;
+      TrainHybrid(train, &check, options, &m);
+      models.push_back(m);
+    }
+    for (size_t k = 0; k < models[0].mf_params().size(); ++k) {
+      const double a = models[0].mf_params()[k], d = models[1].mf_params()[k];
+      EXPECT_NEAR(a, d, 1e-9 * std::max(1.0, std::abs(d))) << "mf param " << k;
+    }
+    for (size_t k = 0; k < models[0].consequents().size(); ++k) {
+      const double a = models[0].consequents()[k], d = models[1].consequents()[k];
+      EXPECT_NEAR(a, d, 1e-9 * std::max(1.0, std::abs(d))) << "consequent " << k;
     }
   }
 }
@@ -198,12 +246,17 @@ TEST(HybridTest, BitIdenticalAcrossRunsAndThreadCounts) {
   Random rng(26);
   const Dataset train = Wave(700, 0.05, &rng);
   const Dataset check = Wave(300, 0.05, &rng);
-  for (PremiseOptimizer optimizer : {PremiseOptimizer::kCeres, PremiseOptimizer::kJang}) {
+  const std::pair<PremiseOptimizer, PremiseJacobian> kSetups[] = {
+      {PremiseOptimizer::kCeres, PremiseJacobian::kAnalytic},
+      {PremiseOptimizer::kJang, PremiseJacobian::kAnalytic},
+      {PremiseOptimizer::kCeres, PremiseJacobian::kAutodiff}};
+  for (const auto& [optimizer, method] : kSetups) {
     std::vector<AnfisModel> models;
     for (int threads : {2, 2, 1}) {
       AnfisModel m = Initial(train, MembershipKind::kGeneralizedBell);
       TrainOptions options;
       options.optimizer = optimizer;
+      options.premise_jacobian = method;
       options.max_iterations = 6;
       options.num_threads = threads;
       options.block_rows = 64;  // 11 blocks: real parallel work and reductions

@@ -106,6 +106,9 @@ bool TrainOptions::IsValid(std::string* error) const {
   std::string ls;
   if (optimizer != PremiseOptimizer::kCeres && optimizer != PremiseOptimizer::kJang) {
     e = "unknown optimizer";
+  } else if (premise_jacobian != PremiseJacobian::kAnalytic &&
+             premise_jacobian != PremiseJacobian::kAutodiff) {
+    e = "unknown premise_jacobian";
   } else if (max_iterations < 0) {
     e = "max_iterations must be >= 0";
   } else if (patience < 1) {

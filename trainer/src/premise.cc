@@ -1,11 +1,13 @@
-// Premise derivatives by automatic differentiation through the shared forward pass, and the two
-// premise optimizers (Ceres Levenberg-Marquardt, Jang's normalised gradient descent).
+// Premise derivatives (analytic, runtime/sugeno_gradient.h, or by automatic differentiation
+// through the shared forward pass) and the two premise optimizers (Ceres Levenberg-Marquardt,
+// Jang's normalised gradient descent).
 //
 // Ceres sees one residual block holding every sample (or the premise_max_samples subset) and one
 // parameter block holding every premise parameter (then every consequent in joint mode). The
-// cost function is a hand-written ceres::CostFunction doing what DynamicAutoDiffCostFunction does
-// (jets of kJetStride derivatives, one forward pass per stride) so that it can split the rows
-// over threads itself; the consequent columns are the exact regressor rows. The cost function
+// cost function is a hand-written ceres::CostFunction so that it can split the rows over threads
+// itself. kAnalytic: one SugenoEvaluateWithGradient per sample gives the whole row. kAutodiff:
+// what DynamicAutoDiffCostFunction does (jets of kJetStride derivatives, one forward pass per
+// stride); the consequent columns are the exact regressor rows. The cost function
 // evaluates rows in fixed blocks on our own threads. Ceres itself runs with one thread: its
 // multi-threaded evaluator sums per-thread costs in an order that depends on scheduling, which
 // would make the trust-region updates, and so the model, differ in the last bits between runs.
@@ -22,6 +24,7 @@
 #include <vector>
 
 #include "anfis/core/error.h"
+#include "anfis/runtime/sugeno_gradient.h"
 #include "parallel.h"
 
 namespace anfis::trainer {
@@ -116,11 +119,46 @@ struct SampleSet {
   Eigen::Index row(size_t k) const { return static_cast<Eigen::Index>(rows.empty() ? k : rows[k]); }
 };
 
-// Residuals y_hat - y of samples [begin, begin + count) of `set` into res, and when jac is not
-// null their Jacobian rows (count x P, row-major). False when the forward pass fails.
-bool EvaluateBlock(const AnfisModel& model, const std::vector<size_t>& slots, const SampleSet& set,
-                   size_t begin, size_t count, double* res, double* jac) {
+// EvaluateBlock's kAnalytic Jacobian: one SugenoEvaluateWithGradient per sample gives dy / d
+// mf_params and dy / d consequents, from which the row picks the slots.
+bool EvaluateBlockAnalytic(const AnfisModel& model, const std::vector<size_t>& slots,
+                           const SampleSet& set, size_t begin, size_t count, double* res,
+                           double* jac) {
   const Dataset& data = *set.data;
+  const runtime::SugenoView<double> view = model.View();
+  std::vector<double> workspace(runtime::SugenoGradientWorkspaceSize(
+      view.num_inputs, runtime::SugenoNumMfs(view), view.num_rules));
+  std::vector<double> premise(model.mf_params().size());
+  std::vector<double> consequent(model.consequents().size());
+  const size_t p = slots.size();
+  const size_t mf_size = premise.size();
+  const bool joint =
+      std::any_of(slots.begin(), slots.end(), [&](size_t s) { return s >= mf_size; });
+  for (size_t k = 0; k < count; ++k) {
+    const Eigen::Index row = set.row(begin + k);
+    double y = 0.0;
+    if (runtime::SugenoEvaluateWithGradient(view, data.x.row(row).data(), workspace.data(), &y,
+                                            premise.data(), joint ? consequent.data() : nullptr) !=
+        SugenoStatus::kOk) {
+      return false;
+    }
+    res[k] = y - data.y(row);
+    double* out = jac + k * p;
+    for (size_t q = 0; q < p; ++q) {
+      out[q] = slots[q] < mf_size ? premise[slots[q]] : consequent[slots[q] - mf_size];
+    }
+  }
+  return true;
+}
+
+// Residuals y_hat - y of samples [begin, begin + count) of `set` into res, and when jac is not
+// null their Jacobian rows (count x P, row-major) by `method`. False when the forward pass fails.
+bool EvaluateBlock(const AnfisModel& model, const std::vector<size_t>& slots, const SampleSet& set,
+                   size_t begin, size_t count, PremiseJacobian method, double* res, double* jac) {
+  const Dataset& data = *set.data;
+  if (jac != nullptr && method == PremiseJacobian::kAnalytic) {
+    return EvaluateBlockAnalytic(model, slots, set, begin, count, res, jac);
+  }
   if (jac == nullptr) {
     const runtime::SugenoView<double> view = model.View();
     std::vector<double> workspace(
@@ -179,13 +217,14 @@ bool EvaluateBlock(const AnfisModel& model, const std::vector<size_t>& slots, co
 
 // Residuals (and Jacobian) of the whole set, block-parallel; each block writes its own rows.
 bool EvaluateAll(const AnfisModel& model, const std::vector<size_t>& slots, const SampleSet& set,
-                 int num_threads, size_t block_rows, double* res, double* jac) {
+                 int num_threads, size_t block_rows, PremiseJacobian method, double* res,
+                 double* jac) {
   const RowBlocks blocks{set.size(), block_rows};
   std::vector<char> ok(blocks.num_blocks(), 0);
   const size_t p = slots.size();
   internal::ParallelFor(blocks.num_blocks(), num_threads, [&](size_t b) {
     const size_t begin = blocks.begin(b);
-    ok[b] = EvaluateBlock(model, slots, set, begin, blocks.size(b), res + begin,
+    ok[b] = EvaluateBlock(model, slots, set, begin, blocks.size(b), method, res + begin,
                           jac == nullptr ? nullptr : jac + begin * p)
                 ? 1
                 : 0;
@@ -196,12 +235,13 @@ bool EvaluateAll(const AnfisModel& model, const std::vector<size_t>& slots, cons
 class PremiseCost final : public ceres::CostFunction {
  public:
   PremiseCost(const AnfisModel& model, std::vector<size_t> slots, SampleSet set, int num_threads,
-              size_t block_rows)
+              size_t block_rows, PremiseJacobian method)
       : model_(model),
         slots_(std::move(slots)),
         set_(std::move(set)),
         num_threads_(num_threads),
-        block_rows_(block_rows) {
+        block_rows_(block_rows),
+        method_(method) {
     set_num_residuals(static_cast<int>(set_.size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int32_t>(slots_.size()));
   }
@@ -219,7 +259,7 @@ class PremiseCost final : public ceres::CostFunction {
         consequents[slots_[p] - mf_size] = parameters[0][p];
       }
     }
-    return EvaluateAll(model_, slots_, set_, num_threads_, block_rows_, residuals,
+    return EvaluateAll(model_, slots_, set_, num_threads_, block_rows_, method_, residuals,
                        jacobians == nullptr ? nullptr : jacobians[0]);
   }
 
@@ -229,6 +269,7 @@ class PremiseCost final : public ceres::CostFunction {
   SampleSet set_;
   int num_threads_;
   size_t block_rows_;
+  PremiseJacobian method_;
 };
 
 double HalfSumSquares(const std::vector<double>& r) {
@@ -265,8 +306,22 @@ std::vector<double> PremiseLowerBounds(const AnfisModel& model, double min_width
   return lower;
 }
 
+void EvaluatePremiseJacobian(const AnfisModel& model, const Dataset& data, PremiseJacobian method,
+                             int num_threads, size_t block_rows, Eigen::VectorXd* residuals,
+                             RowMatrix* jacobian) {
+  const std::vector<size_t> slots = PremiseSlots(model);
+  const SampleSet set{&data, {}};
+  residuals->resize(static_cast<Eigen::Index>(set.size()));
+  jacobian->resize(static_cast<Eigen::Index>(set.size()), static_cast<Eigen::Index>(slots.size()));
+  if (!EvaluateAll(model, slots, set, num_threads, std::max<size_t>(block_rows, 1), method,
+                   residuals->data(), jacobian->data())) {
+    throw Error("premise Jacobian", "the forward pass failed on a sample");
+  }
+}
+
 std::vector<double> PremiseLossGradient(const AnfisModel& model, const Dataset& data,
-                                        int num_threads, size_t block_rows, double* loss) {
+                                        int num_threads, size_t block_rows, double* loss,
+                                        PremiseJacobian method) {
   const std::vector<size_t> slots = PremiseSlots(model);
   const size_t p = slots.size();
   SampleSet set{&data, {}};
@@ -278,7 +333,8 @@ std::vector<double> PremiseLossGradient(const AnfisModel& model, const Dataset& 
     const size_t m = blocks.size(b);
     Eigen::VectorXd r(static_cast<Eigen::Index>(m));
     RowMatrix j(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(p));
-    ok[b] = EvaluateBlock(model, slots, set, blocks.begin(b), m, r.data(), j.data()) ? 1 : 0;
+    ok[b] =
+        EvaluateBlock(model, slots, set, blocks.begin(b), m, method, r.data(), j.data()) ? 1 : 0;
     partial[b] = j.transpose() * r;
     partial_loss[b] = 0.5 * r.squaredNorm();
   });
@@ -320,7 +376,7 @@ PremiseStepSummary CeresPremiseStep(const Dataset& data, const TrainOptions& opt
   ceres::Problem problem;
   problem.AddResidualBlock(
       new PremiseCost(*model, joint ? JointSlots(*model) : PremiseSlots(*model), set,
-                      options.num_threads, options.block_rows),
+                      options.num_threads, options.block_rows, options.premise_jacobian),
       nullptr, theta.data());
   for (size_t p = 0; p < theta.size(); ++p) {
     if (std::isfinite(lower[p])) {
@@ -372,7 +428,8 @@ PremiseStepSummary JangPremiseStep(const Dataset& data, double step, const Train
   double loss = 0.0;
   std::vector<double> g;
   try {
-    g = PremiseLossGradient(*model, data, options.num_threads, options.block_rows, &loss);
+    g = PremiseLossGradient(*model, data, options.num_threads, options.block_rows, &loss,
+                            options.premise_jacobian);
   } catch (const Error& e) {
     summary.message = e.what_only();
     return summary;
@@ -404,10 +461,10 @@ PremiseStepSummary JangPremiseStep(const Dataset& data, double step, const Train
   std::vector<double> r(data.num_samples());
   const std::vector<size_t> slots = PremiseSlots(*model);
   SampleSet set{&data, {}};
-  summary.final_loss =
-      EvaluateAll(*model, slots, set, options.num_threads, options.block_rows, r.data(), nullptr)
-          ? HalfSumSquares(r)
-          : std::numeric_limits<double>::infinity();
+  summary.final_loss = EvaluateAll(*model, slots, set, options.num_threads, options.block_rows,
+                                   options.premise_jacobian, r.data(), nullptr)
+                           ? HalfSumSquares(r)
+                           : std::numeric_limits<double>::infinity();
   return summary;
 }
 

@@ -5,15 +5,17 @@
 //
 // Premise step, two optimizers:
 //  - kCeres (default): a few Levenberg-Marquardt iterations of Ceres Solver on the residuals
-//    y_hat(x_k) - y_k; the Jacobian is exact, by automatic differentiation through the shared
-//    forward pass (runtime::SugenoEvaluate instantiated with ceres::Jet), never by finite
-//    differences. Widths (sigma, bell a) and bell slopes b are bounded below. By default
-//    (ceres_joint_consequents) the LM step moves the consequents together with the premise (their
-//    Jacobian columns are the regressor rows of eqs. (14)-(15)), and the least-squares fit that
-//    follows re-solves them exactly: with the consequents frozen during the LM step the two halves
-//    zig-zag (Mackey-Glass, 2 Gaussian MFs per input: check RMSE 0.00229 after 100 iterations
-//    frozen, 0.00148 after 76 joint). ceres_joint_consequents = false is the paper's strict
-//    alternation. The LM trust-region radius is carried from one iteration to the next.
+//    y_hat(x_k) - y_k; the Jacobian is exact, never by finite differences: by default
+//    (premise_jacobian = kAnalytic) the closed form of runtime/sugeno_gradient.h, or by
+//    automatic differentiation through the shared forward pass (runtime::SugenoEvaluate
+//    instantiated with ceres::Jet, kAutodiff); both agree to about 1e-10 relative. Widths (sigma,
+//    bell a) and bell slopes b are bounded below. By default (ceres_joint_consequents) the LM step
+//    moves the consequents together with the premise (their Jacobian columns are the regressor rows
+//    of eqs. (14)-(15)), and the least-squares fit that follows re-solves them exactly: with the
+//    consequents frozen during the LM step the two halves zig-zag (Mackey-Glass, 2 Gaussian MFs per
+//    input: check RMSE 0.00229 after 100 iterations frozen, 0.00148 after 76 joint).
+//    ceres_joint_consequents = false is the paper's strict alternation. The LM trust-region radius
+//    is carried from one iteration to the next.
 //  - kJang: Jang's original step as in MATLAB's anfis: one gradient step per iteration on
 //    E = sum_k (y_hat_k - y_k)^2, of length `step` along -g / ||g|| (normalised), with the
 //    step-size rule: x increase_factor after four consecutive reductions of the training error,
@@ -51,6 +53,12 @@ enum class PremiseOptimizer {
   kJang,   // normalised gradient descent with MATLAB anfis's step-size rule
 };
 
+// How the premise steps get dy / d theta (both exact, never finite differences).
+enum class PremiseJacobian {
+  kAnalytic,  // runtime/sugeno_gradient.h, eqs. (13)'-(15)': about two forward passes per sample
+  kAutodiff,  // ceres::Jet<double, 8> through runtime::SugenoEvaluate: one pass per 8 parameters
+};
+
 // What one iteration produced; passed to the progress callback and kept in the Summary.
 struct IterationInfo {
   int iteration = 0;           // 0 = the initial model
@@ -73,7 +81,8 @@ enum class TerminationReason {
 const char* TerminationReasonString(TerminationReason reason);
 
 struct TrainOptions {
-  PremiseOptimizer optimizer = PremiseOptimizer::kCeres;  // premise step, see above
+  PremiseOptimizer optimizer = PremiseOptimizer::kCeres;          // premise step, see above
+  PremiseJacobian premise_jacobian = PremiseJacobian::kAnalytic;  // derivatives of both steps
   int max_iterations = 100;           // hybrid iterations after the initial fit (>= 0)
   int patience = 20;                  // stop after this many iterations without improvement (>= 1)
   double target_rmse = 0.0;           // stop once the selection RMSE is <= this (0: never)

@@ -2,9 +2,11 @@
 // widths and bell slopes, in the scaled input space z) with the consequents held fixed.
 //
 // Premise vector layout: for every MF in model order (sugeno.h: input by input), its centre c and
-// width (sigma of eq. (11), or bell a), then for a bell its slope b. Derivatives are exact: the
-// forward pass runtime::SugenoEvaluate is instantiated with ceres::Jet (inside trainer/src), so
-// the optimizer and these functions differentiate the very formula the firmware runs.
+// width (sigma of eq. (11), or bell a), then for a bell its slope b. Derivatives are exact, by
+// one of two methods (PremiseJacobian): kAnalytic, the closed form of runtime/sugeno_gradient.h
+// (eqs. (13)'-(15)', built on the forward pass's own workspace), or kAutodiff, the forward pass
+// runtime::SugenoEvaluate instantiated with ceres::Jet (inside trainer/src). Both differentiate
+// the very formula the firmware runs, clamps and floors included, and agree to ~1e-10.
 #pragma once
 
 #include <cstddef>
@@ -23,12 +25,20 @@ void SetPremiseParameters(const std::vector<double>& premise, AnfisModel* model)
 std::vector<double> PremiseLowerBounds(const AnfisModel& model, double min_width,
                                        double min_bell_shape);
 
-// Gradient of L = 0.5 sum_k (y_hat(x_k) - y_k)^2 with respect to the premise vector, by
-// automatic differentiation, accumulated in fixed blocks (bit-identical for any num_threads).
-// Sets *loss to L when not null. Throws Error when the forward pass fails on a sample.
+// Residuals y_hat(x_k) - y_k of every sample and their premise Jacobian (N x P, row-major,
+// columns in premise vector order) by `method`, rows in fixed blocks over num_threads threads
+// (bit-identical for any num_threads). Throws Error when the forward pass fails on a sample.
+void EvaluatePremiseJacobian(const AnfisModel& model, const Dataset& data, PremiseJacobian method,
+                             int num_threads, size_t block_rows, Eigen::VectorXd* residuals,
+                             RowMatrix* jacobian);
+
+// Gradient of L = 0.5 sum_k (y_hat(x_k) - y_k)^2 with respect to the premise vector, by `method`,
+// accumulated in fixed blocks (bit-identical for any num_threads). Sets *loss to L when not
+// null. Throws Error when the forward pass fails on a sample.
 std::vector<double> PremiseLossGradient(const AnfisModel& model, const Dataset& data,
                                         int num_threads = 1, size_t block_rows = 2048,
-                                        double* loss = nullptr);
+                                        double* loss = nullptr,
+                                        PremiseJacobian method = PremiseJacobian::kAnalytic);
 
 struct PremiseStepSummary {
   bool success = false;       // false: *model is unchanged and `message` says why
