@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "anfis/core/error.h"
+#include "anfis/core/json_cursor.h"
 
 namespace anfis {
 
@@ -19,20 +20,6 @@ std::string FormatDouble(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   return nlohmann::ordered_json(v).dump();
-}
-
-std::string EscapePointerToken(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
 }
 
 bool HasControlCharacter(const std::string& s) {
@@ -86,7 +73,7 @@ class ProblemFinder {
       Finite(path, v.get<double>());
     } else if (v.is_object()) {
       for (auto it = v.begin(); it != v.end(); ++it)
-        FiniteJson(path + "/" + EscapePointerToken(it.key()), *it);
+        FiniteJson(path + "/" + JsonPointerToken(it.key()), *it);
     } else if (v.is_array()) {
       for (size_t i = 0; i < v.size(); ++i) FiniteJson(path + "/" + std::to_string(i), v[i]);
     }

@@ -11,21 +11,6 @@ namespace anfis {
 
 namespace {
 
-// JSON pointer escaping (RFC 6901).
-std::string EscapeKey(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 const char* TypeName(const nlohmann::json& v) { return v.type_name(); }
 
 std::string FormatNumber(double v) {
@@ -94,7 +79,7 @@ class OverflowLocator : public nlohmann::json_sax<nlohmann::json> {
   std::string CurrentPath() const {
     std::string path;
     for (const Frame& f : frames_) {
-      path += "/" + (f.is_array ? std::to_string(f.index) : EscapeKey(f.key));
+      path += "/" + (f.is_array ? std::to_string(f.index) : JsonPointerToken(f.key));
     }
     return path;
   }
@@ -157,7 +142,7 @@ bool JsonCursor::Has(const std::string& key) const {
 
 JsonCursor JsonCursor::operator[](const std::string& key) const {
   RequireObject();
-  const std::string child_path = path_ + "/" + EscapeKey(key);
+  const std::string child_path = path_ + "/" + JsonPointerToken(key);
   auto it = value_->find(key);
   if (it == value_->end()) throw Error(source_ + ": " + child_path, "missing required field");
   return JsonCursor(root_, &*it, source_, child_path);
@@ -171,7 +156,7 @@ void JsonCursor::RejectUnknownKeys(std::initializer_list<const char*> known) con
     if (!ok) {
       std::string list;
       for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      throw Error(source_ + ": " + path_ + "/" + EscapeKey(it.key()),
+      throw Error(source_ + ": " + path_ + "/" + JsonPointerToken(it.key()),
                   "unknown field (expected one of: " + list + ")");
     }
   }
@@ -277,6 +262,20 @@ bool JsonCursor::BoolOr(const std::string& key, bool fallback) const {
 
 std::string JsonCursor::StringOr(const std::string& key, const std::string& fallback) const {
   return Has(key) ? (*this)[key].String() : fallback;
+}
+
+std::string JsonPointerToken(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
 }
 
 std::string DumpJson(const nlohmann::ordered_json& value) { return value.dump(2) + "\n"; }

@@ -57,21 +57,6 @@ std::string OpaqueProblem(const nlohmann::ordered_json& j) {
   return "";
 }
 
-// A column name as a JSON pointer token (RFC 6901: '~' -> "~0", '/' -> "~1").
-std::string PointerToken(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 // A member kept as opaque JSON: it must be an object, its content is the owner's business.
 nlohmann::ordered_json OpaqueObject(const JsonCursor& member) {
   member.RequireObject();
@@ -205,7 +190,8 @@ void CheckSidecarAgreesWithLog(const LogSidecar& sidecar, const std::string& sid
   }
   for (const auto& item : sidecar.units) {
     if (log.IndexOf(item.first) < 0) {
-      fail("/units/" + PointerToken(item.first), "the log has no column \"" + item.first + "\"");
+      fail("/units/" + JsonPointerToken(item.first),
+           "the log has no column \"" + item.first + "\"");
     }
   }
   for (const auto& item : RigColumnUnits()) {

@@ -71,6 +71,9 @@ class JsonCursor {
   std::string path_;
 };
 
+// A key as a JSON pointer token (RFC 6901: '~' -> "~0", '/' -> "~1").
+std::string JsonPointerToken(const std::string& key);
+
 // Serialises deterministically: two-space indent, keys in the order the writer inserted them,
 // doubles in the shortest form that parses back to the same bits (never more than max_digits10
 // significant digits), a final newline.
