@@ -7,6 +7,7 @@
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
+#include "text_cells.h"
 
 namespace anfis {
 
@@ -18,7 +19,10 @@ const std::vector<std::string>& RigLogColumns() {
 
 namespace {
 
-bool IsBlankChar(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+using internal::Cell;
+using internal::IsBlankChar;
+using internal::Quoted;
+using internal::Where;
 
 // Why a column name cannot be written to (and read back from) a header, or "".
 std::string ColumnNameProblem(const std::string& name) {
@@ -48,33 +52,6 @@ std::string FormatDouble(double v, int decimals) {
   }
   return s;
 }
-
-std::string Where(const std::string& source, size_t line, size_t column) {
-  return source + ":" + std::to_string(line) + ":" + std::to_string(column);
-}
-
-struct Cell {
-  std::string_view text;  // without surrounding blanks
-  size_t column;          // 1-based character column of the text (of the cell if blank)
-};
-
-// Splits one line (without its line end) at commas.
-void SplitCells(std::string_view line, std::vector<Cell>* cells) {
-  cells->clear();
-  size_t start = 0;
-  for (;;) {
-    const size_t comma = line.find(',', start);
-    const size_t end = comma == std::string_view::npos ? line.size() : comma;
-    size_t b = start, e = end;
-    while (b < e && IsBlankChar(line[b])) ++b;
-    while (e > b && IsBlankChar(line[e - 1])) --e;
-    cells->push_back({line.substr(b, e - b), (b < e ? b : start) + 1});
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-}
-
-std::string Quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
 
 std::string ColumnLabel(const std::vector<std::string>& columns, size_t c) {
   return "column " + std::to_string(c + 1) + " " + Quoted(columns[c]);
@@ -218,7 +195,7 @@ Log ParseLogCsv(const std::string& text, const std::string& source, const LogRea
     const size_t first = line.find_first_not_of(" \t\r");
     if (first == std::string_view::npos || line[first] == '#') continue;  // blank or comment
     last_content_line = line_no;
-    SplitCells(line, &cells);
+    internal::SplitCsvCells(line, &cells);
 
     if (header_line == 0) {
       header_line = line_no;

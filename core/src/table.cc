@@ -7,38 +7,16 @@
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
+#include "text_cells.h"
 
 namespace anfis {
 
 namespace {
 
-bool IsBlankChar(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-std::string Where(const std::string& source, size_t line, size_t column) {
-  return source + ":" + std::to_string(line) + ":" + std::to_string(column);
-}
-
-std::string Quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
-
-struct Cell {
-  std::string_view text;  // without surrounding blanks
-  size_t column;          // 1-based character column of the text (of the cell if blank)
-};
-
-void SplitCsv(std::string_view line, std::vector<Cell>* cells) {
-  cells->clear();
-  size_t start = 0;
-  for (;;) {
-    const size_t comma = line.find(',', start);
-    const size_t end = comma == std::string_view::npos ? line.size() : comma;
-    size_t b = start, e = end;
-    while (b < e && IsBlankChar(line[b])) ++b;
-    while (e > b && IsBlankChar(line[e - 1])) --e;
-    cells->push_back({line.substr(b, e - b), (b < e ? b : start) + 1});
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-}
+using internal::Cell;
+using internal::IsBlankChar;
+using internal::Quoted;
+using internal::Where;
 
 void SplitBlanks(std::string_view line, std::vector<Cell>* cells) {
   cells->clear();
@@ -143,7 +121,7 @@ Table ParseTable(const std::string& text, const std::string& source,
     if (first_content) {
       first_content = false;
       csv = line.find(',') != std::string_view::npos;
-      csv ? SplitCsv(line, &cells) : SplitBlanks(line, &cells);
+      csv ? internal::SplitCsvCells(line, &cells) : SplitBlanks(line, &cells);
       size_t numeric = 0;
       for (const Cell& cell : cells) numeric += LooksNumeric(cell.text) ? 1 : 0;
       if (numeric == 0) {
@@ -174,7 +152,7 @@ Table ParseTable(const std::string& text, const std::string& source,
         table.columns.push_back("c" + std::to_string(c + 1));
       table.values.assign(table.columns.size(), {});
     } else {
-      csv ? SplitCsv(line, &cells) : SplitBlanks(line, &cells);
+      csv ? internal::SplitCsvCells(line, &cells) : SplitBlanks(line, &cells);
     }
 
     const size_t n_columns = table.columns.size();
