@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -22,47 +23,32 @@
 #include "anfis/core/version.h"
 #include "anfis/trainer/dataset.h"
 #include "anfis/trainer/hybrid_trainer.h"
-#include "anfis/trainer/initialization.h"
+#include "anfis/trainer/observer_training.h"
 #include "train_command.h"
 
 namespace anfis::cli {
 
 namespace {
 
-// The "training" object of the spec (global, then per observer, the latter winning).
-struct ObserverTraining {
-  std::string init = "subclust";  // "subclust" (scatter partition) or "grid"
-  double radius = 0.5;            // subclust influence radius in (0, 1]
-  size_t mfs = 2;                 // grid: MFs per input
-  trainer::TrainOptions options;
-};
-
-void ApplyTraining(const JsonCursor& j, ObserverTraining* t) {
-  j.RejectUnknownKeys({"init", "radius", "mfs", "iterations", "patience", "premise_max_samples"});
-  if (j.Has("init")) t->init = j["init"].Choice({"subclust", "grid"});
-  if (j.Has("radius")) t->radius = j["radius"].NumberInRange(1e-3, 1.0);
-  if (j.Has("mfs")) t->mfs = static_cast<size_t>(j["mfs"].IntegerInRange(1, 16));
-  if (j.Has("iterations"))
-    t->options.max_iterations = static_cast<int>(j["iterations"].IntegerInRange(0, 100000));
-  if (j.Has("patience"))
-    t->options.patience = static_cast<int>(j["patience"].IntegerInRange(1, 100000));
-  if (j.Has("premise_max_samples")) {
-    t->options.premise_max_samples =
-        static_cast<size_t>(j["premise_max_samples"].IntegerInRange(0, 1LL << 40));
-  }
-}
-
-ObserverTraining TrainingFor(const ObserverSpecSet& specs, const nlohmann::json& global,
-                             size_t index) {
-  ObserverTraining t;
-  t.options.max_iterations = 50;
-  t.options.patience = 10;
-  ApplyTraining(JsonCursor::Parse(global.dump(), specs.source + " (training)"), &t);
-  ApplyTraining(
-      JsonCursor::Parse(specs.observers[index].training.dump(),
-                        specs.source + " (observer " + specs.observers[index].name + ", training)"),
-      &t);
-  return t;
+// What the output-error refinement did, for the JSON report (finite numbers only).
+nlohmann::ordered_json OutputErrorJson(const trainer::ObserverTrainingResult& r) {
+  nlohmann::ordered_json j;
+  j["ran"] = r.refined;
+  if (!r.refined) return j;
+  const trainer::OutputErrorSummary& s = r.refinement;
+  auto finite_or_null = [](double v) {
+    return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+  };
+  j["iterations"] = static_cast<int>(s.iterations.size()) - 1;
+  j["best_iteration"] = s.best_iteration;
+  j["termination"] = s.termination;
+  j["residuals"] = s.num_residuals;
+  j["initial_train_rmse_cm"] = finite_or_null(s.initial_train_rmse);
+  j["best_train_rmse_cm"] = finite_or_null(s.best_train_rmse);
+  j["initial_check_free_run_rmse_cm"] = finite_or_null(s.initial_check_rmse);
+  j["best_check_free_run_rmse_cm"] = finite_or_null(s.best_check_rmse);
+  j["time_s"] = s.total_time_s;
+  return j;
 }
 
 std::vector<SourcedLog> ReadAll(const std::vector<std::string>& paths) { return ReadLogs(paths); }
@@ -97,8 +83,6 @@ void RegisterTrain(CLI::App& app) {
   cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
   cmd->callback([args] {
     const ObserverSpecSet specs = LoadObserverSpec(args->config);
-    const nlohmann::json global =
-        JsonCursor::ParseFile(args->config).raw().value("training", nlohmann::json::object());
     for (const std::string& name : args->only) {
       if (specs.IndexOf(name) < 0)
         throw Error("--only", "no observer \"" + name + "\" in " + args->config);
@@ -128,44 +112,39 @@ void RegisterTrain(CLI::App& app) {
           std::find(args->only.begin(), args->only.end(), spec.name) == args->only.end()) {
         continue;
       }
-      ObserverTraining t = TrainingFor(specs, global, i);
-      t.options.num_threads = args->threads;
-      const SeriesParallelData train_sp = MakeSeriesParallelData(spec, train_logs);
-      const trainer::Dataset train = trainer::Dataset::FromRegressionData(train_sp.data);
-      trainer::Dataset check;
-      if (!check_logs.empty()) {
-        check = trainer::Dataset::FromRegressionData(MakeSeriesParallelData(spec, check_logs).data);
-      }
-      AnfisModel model;
-      if (t.init == "grid") {
-        trainer::GridOptions grid;
-        grid.mfs_per_input = {t.mfs};
-        model = trainer::InitGrid(train, grid);
-      } else {
-        trainer::ScatterOptions scatter;
-        scatter.subclust.radii = {t.radius};
-        scatter.subclust.num_threads = args->threads;
-        model = trainer::InitScatter(train, scatter);
-      }
+      trainer::ObserverTrainingOptions t = trainer::ParseObserverTraining(
+          spec.training, args->config + " (observer " + spec.name + ", training)",
+          train_logs.front().log.SampleTime());
+      t.num_threads = args->threads;
       ProgressOptions progress_options;
       if (args->quiet) progress_options.mode = ProgressMode::kQuiet;
-      ProgressReporter progress(spec.name, static_cast<size_t>(t.options.max_iterations),
-                                progress_options);
-      t.options.progress = [&progress](const trainer::IterationInfo& it) {
-        progress.Update(static_cast<size_t>(it.iteration),
-                        TrainingDetail(it.train_rmse, it.check_rmse));
+      std::unique_ptr<ProgressReporter> hybrid_progress = std::make_unique<ProgressReporter>(
+          spec.name, static_cast<size_t>(t.hybrid.max_iterations), progress_options);
+      std::unique_ptr<ProgressReporter> oe_progress;
+      trainer::ObserverTrainingCallbacks callbacks;
+      callbacks.hybrid = [&](const trainer::IterationInfo& it) {
+        hybrid_progress->Update(static_cast<size_t>(it.iteration),
+                                TrainingDetail(it.train_rmse, it.check_rmse));
       };
-      const trainer::TrainSummary summary =
-          trainer::TrainHybrid(train, check_logs.empty() ? nullptr : &check, t.options, &model);
-      progress.Finish(TerminationReasonString(summary.termination));
-
-      // The engine trained a static map on named regressors; make it the observer it is.
-      model.set_name(spec.name);
-      model.set_kind(ModelKind::kObserver);
-      model.set_output(spec.output);
-      model.set_sample_time_s(train_sp.sample_time_s);
-      const std::vector<ModelInput> inputs = spec.ModelInputs();
-      for (size_t k = 0; k < inputs.size(); ++k) model.mutable_input(k) = inputs[k];
+      callbacks.refinement = [&](const trainer::OutputErrorIteration& it) {
+        if (!oe_progress) {
+          hybrid_progress->Finish("hybrid done");
+          oe_progress = std::make_unique<ProgressReporter>(
+              spec.name + " free-run", static_cast<size_t>(t.refinement.max_iterations),
+              progress_options);
+        }
+        oe_progress->Update(static_cast<size_t>(it.iteration),
+                            TrainingDetail(it.train_rmse, it.check_rmse));
+      };
+      trainer::ObserverTrainingResult trained =
+          trainer::TrainObserver(spec, t, train_logs, check_logs, callbacks);
+      if (oe_progress) {
+        oe_progress->Finish(trained.refinement.termination);
+      } else {
+        hybrid_progress->Finish(TerminationReasonString(trained.hybrid.termination));
+      }
+      const trainer::TrainSummary& summary = trained.hybrid;
+      AnfisModel& model = trained.model;
 
       // Free run on the checking logs (the observer's own estimate fed back).
       double free_sq = 0, free_n = 0;
@@ -195,12 +174,16 @@ void RegisterTrain(CLI::App& app) {
       prov["spec"] = args->config;
       prov["train_logs"] = args->logs;
       prov["check_logs"] = args->check_logs;
-      prov["init"] = t.init == "grid" ? "grid " + std::to_string(t.mfs)
-                                      : "subclust radius " + Fixed(t.radius, 3);
+      prov["training"] = trainer::ObserverTrainingJson(t, model.sample_time_s());
       prov["iterations"] = static_cast<int>(summary.iterations.size()) - 1;
       prov["best_iteration"] = summary.best_iteration;
       prov["train_rmse_cm"] = summary.best_train_rmse;
       if (summary.has_check) prov["check_rmse_cm"] = summary.best_check_rmse;
+      if (trained.refined) {
+        prov["output_error_iterations"] =
+            static_cast<int>(trained.refinement.iterations.size()) - 1;
+        prov["output_error_best_iteration"] = trained.refinement.best_iteration;
+      }
       if (!diverged && std::isfinite(free_rmse)) prov["free_run_rmse_cm"] = free_rmse;
       prov["free_run_diverged"] = diverged;
       const std::string path = (std::filesystem::path(args->out) / (spec.name + ".json")).string();
@@ -228,6 +211,7 @@ void RegisterTrain(CLI::App& app) {
            {"termination", TerminationReasonString(summary.termination)},
            {"train_rmse_cm", summary.best_train_rmse},
            {"check_rmse_cm", summary.has_check ? summary.best_check_rmse : -1.0},
+           {"output_error", OutputErrorJson(trained)},
            {"free_run", free_runs},
            {"train_curve", summary.TrainCurve()},
            {"check_curve", summary.has_check ? summary.CheckCurve() : std::vector<double>{}}});

@@ -11,3 +11,5 @@ anfis_add_test(trainer_hybrid_test
 anfis_add_test(trainer_mackey_glass_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mackey_glass_test.cc
   DEPS anfis_trainer)
+include(${CMAKE_CURRENT_SOURCE_DIR}/output_error.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/search.cmake OPTIONAL)

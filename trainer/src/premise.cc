@@ -37,18 +37,6 @@ constexpr int kJetStride = 8;  // derivatives carried per forward pass
 using Jet = ceres::Jet<double, kJetStride>;
 
 // Positions in model.mf_params() of the premise vector entries.
-std::vector<size_t> PremiseSlots(const AnfisModel& model) {
-  std::vector<size_t> slots;
-  for (size_t k = 0; k < model.num_mfs(); ++k) {
-    slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfCentre);
-    slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfWidth);
-    if (model.mf_kinds()[k] == MembershipKind::kGeneralizedBell) {
-      slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfShape);
-    }
-  }
-  return slots;
-}
-
 // Premise slots followed by every consequent, encoded as mf_params().size() + index: the joint
 // parameter vector of TrainOptions::ceres_joint_consequents.
 std::vector<size_t> JointSlots(const AnfisModel& model) {
@@ -279,6 +267,18 @@ double HalfSumSquares(const std::vector<double>& r) {
 }
 
 }  // namespace
+
+std::vector<size_t> PremiseSlots(const AnfisModel& model) {
+  std::vector<size_t> slots;
+  for (size_t k = 0; k < model.num_mfs(); ++k) {
+    slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfCentre);
+    slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfWidth);
+    if (model.mf_kinds()[k] == MembershipKind::kGeneralizedBell) {
+      slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfShape);
+    }
+  }
+  return slots;
+}
 
 std::vector<double> GetPremiseParameters(const AnfisModel& model) {
   std::vector<double> premise;

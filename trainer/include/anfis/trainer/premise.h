@@ -19,6 +19,8 @@
 
 namespace anfis::trainer {
 
+// The mf_params() indices of the premise vector's entries, in its order.
+std::vector<size_t> PremiseSlots(const AnfisModel& model);
 std::vector<double> GetPremiseParameters(const AnfisModel& model);
 void SetPremiseParameters(const std::vector<double>& premise, AnfisModel* model);
 // Per-entry lower bounds: -infinity for centres, min_width for widths, min_bell_shape for slopes.
