@@ -8,7 +8,7 @@ GENERATOR   := $(if $(shell command -v ninja 2>/dev/null),-G Ninja,)
 ANFIS       := $(BUILD)/cli/anfis
 JOBS        ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build test demo data bench format clean
+.PHONY: all deps configure build test demo data models bench format clean
 
 all: build
 
@@ -34,6 +34,11 @@ demo: build
 # Regenerates the committed default data set in data/ byte-identically.
 data: build
 	@scripts/make-data.sh $(ANFIS)
+
+# Retrains the committed default observers in models/observers/ from data/ (structure search,
+# training, held-out validation); the models are byte-identical on every run.
+models: build
+	@scripts/make-models.sh $(ANFIS)
 
 bench: build
 	$(BUILD)/bench/anfis_bench_plant

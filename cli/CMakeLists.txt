@@ -8,6 +8,8 @@ add_executable(anfis
   plot.cc
   fit.cc
   train.cc
+  search.cc
+  validate.cc
   eval.cc)
 target_include_directories(anfis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anfis PRIVATE anfis_trainer anfis_plant_excitation anfis_plant_sim anfis_plant_control

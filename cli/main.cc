@@ -6,10 +6,12 @@
 #include "anfis/core/error.h"
 #include "anfis/core/version.h"
 #include "command.h"
-#include "fit_command.h"
 #include "eval_command.h"
+#include "fit_command.h"
 #include "plot_command.h"
+#include "search_command.h"
 #include "train_command.h"
+#include "validate_command.h"
 
 namespace anfis::cli {
 
@@ -30,7 +32,9 @@ int main(int argc, char** argv) {
   anfis::cli::RegisterPlot(app);
   anfis::cli::RegisterFit(app);
   anfis::cli::RegisterTrain(app);
+  anfis::cli::RegisterSearch(app);
   anfis::cli::RegisterEval(app);
+  anfis::cli::RegisterValidate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

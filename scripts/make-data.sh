@@ -18,9 +18,11 @@ openloop-train-seed3 3 10800
 openloop-validation-seed101 101 10800
 openloop-test-seed201 201 10800
 LIST
-# Held-out closed-loop logs (set point changes, each CV1 fault with a hand reconfiguration), for
-# evaluating the observers on data unlike their open-loop training data.
-for scenario in models/scenarios/heldout/*.json; do
+# Closed-loop logs (set point changes, each CV1 fault with a hand reconfiguration): validation
+# logs for structure search and model selection (models/scenarios/validation/), and held-out logs
+# for evaluating the observers on data unlike their open-loop training data
+# (models/scenarios/heldout/), with other seeds, set points and fault times.
+for scenario in models/scenarios/validation/*.json models/scenarios/heldout/*.json; do
   name=$(basename "$scenario" .json)
   "$anfis" simulate "$scenario" --quiet --decimals 4 \
     --columns h1_true_cm,h2_true_cm,h3_true_cm,r_h3_cm,cv1_fault,control_mode \

@@ -122,7 +122,7 @@ int ObserverSpecSet::IndexOf(const std::string& name) const {
 
 ObserverSpecSet ParseObserverSpec(const std::string& text, const std::string& source) {
   const JsonCursor root = JsonCursor::Parse(text, source);
-  root.RejectUnknownKeys({"schema", "description", "training", "observers"});
+  root.RejectUnknownKeys({"schema", "description", "training", "search", "observers"});
   const JsonCursor schema = root["schema"];
   if (schema.String() != kObserverSpecSchema) {
     schema.Fail("unsupported schema " + Quoted(schema.String()) + " (this tool reads " +
@@ -135,6 +135,10 @@ ObserverSpecSet ParseObserverSpec(const std::string& text, const std::string& so
   if (root.Has("training")) {
     root["training"].RequireObject();
     shared = root["training"].raw();
+  }
+  if (root.Has("search")) {
+    root["search"].RequireObject();
+    set.search = root["search"].raw();
   }
   const JsonCursor list = root["observers"];
   const size_t n = list.Size();

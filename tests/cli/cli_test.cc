@@ -114,13 +114,15 @@ TEST_F(CliTest, SimulateWritesAStrictLogAndSidecar) {
 
 TEST_F(CliTest, SimulateKeepsTheRigColumnsAndTheChosenOnes) {
   const std::string out = Path("trace.csv");
-  ASSERT_EQ(Run("simulate models/scenarios/paper-results.json -q --columns h3_true_cm -o " + out).code,
-            0);
+  ASSERT_EQ(
+      Run("simulate models/scenarios/paper-results.json -q --columns h3_true_cm -o " + out).code,
+      0);
   const Log log = ReadLogCsv(out);
   std::vector<std::string> expected = RigLogColumns();
   expected.push_back("h3_true_cm");
   EXPECT_EQ(log.columns, expected);
-  const Result bad = Run("simulate models/scenarios/paper-results.json -q --columns nope -o " + out);
+  const Result bad =
+      Run("simulate models/scenarios/paper-results.json -q --columns nope -o " + out);
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("--columns"), std::string::npos) << bad.err;
 }
@@ -152,8 +154,8 @@ TEST_F(CliTest, TrainWritesObserverModelsAndAReport) {
   const std::string log = Path("train.csv"), check = Path("check.csv");
   ASSERT_EQ(Run("excite -q --seed 11 --duration 1500 -o " + log).code, 0);
   ASSERT_EQ(Run("excite -q --seed 12 --duration 900 -o " + check).code, 0);
-  const Result r = Run("train -q --only x23 --log " + log + " --check " + check + " --out " +
-                       dir_.string());
+  const Result r =
+      Run("train -q --only x23 --log " + log + " --check " + check + " --out " + dir_.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string model = ReadFile(Path("x23.json"));
   const auto j = nlohmann::json::parse(model);
@@ -165,9 +167,10 @@ TEST_F(CliTest, TrainWritesObserverModelsAndAReport) {
   EXPECT_LT(static_cast<double>(report[0]["train_rmse_cm"]), 1.0);  // cm, one step ahead
   // Same data and options: byte-identical model.
   fs::create_directories(Path("again"));
-  ASSERT_EQ(Run("train -q --only x23 --log " + log + " --check " + check + " --out " +
-                Path("again")).code,
-            0);
+  ASSERT_EQ(
+      Run("train -q --only x23 --log " + log + " --check " + check + " --out " + Path("again"))
+          .code,
+      0);
   EXPECT_EQ(ReadFile(Path("again/x23.json")), model);
 }
 
@@ -179,8 +182,8 @@ TEST_F(CliTest, TrainRejectsASpecWithAnUnknownSignalBeforeTraining) {
   ASSERT_NE(spec.find(key), std::string::npos);
   spec.replace(spec.find(key), key.size(), "\"signal\": \"h4_cm\"");
   WriteFileAtomically(Path("spec.json"), spec);
-  const Result r = Run("train -q --config " + Path("spec.json") + " --log " + log + " --out " +
-                       dir_.string());
+  const Result r =
+      Run("train -q --config " + Path("spec.json") + " --log " + log + " --out " + dir_.string());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("h4_cm"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(Path("x12.json")));
@@ -195,7 +198,91 @@ TEST_F(CliTest, FitMackeyGlassPrintsBothErrors) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("check RMSE"), std::string::npos) << r.out;
   EXPECT_EQ(Run("fit -q --train " + trn + " --mfs 2 --output nope -o " + Path("x.json")).code, 1);
-  EXPECT_EQ(Run("fit -q --train " + trn + " -o " + Path("x.json")).code, 1);  // neither --mfs nor --radius
+  EXPECT_EQ(Run("fit -q --train " + trn + " -o " + Path("x.json")).code,
+            1);  // neither --mfs nor --radius
+}
+
+}  // namespace
+}  // namespace anfis
+
+namespace anfis {
+namespace {
+
+// A copy of the default spec with a small search and short training, so that the test is fast.
+std::string SmallSearchSpec() {
+  auto spec = nlohmann::json::parse(ReadFile("models/observers.json"));
+  spec["training"] = {{"iterations", 10}, {"oe_iterations", 10}, {"oe_window_s", 300}};
+  spec["search"] = {{"radius", {{"min", 0.5}, {"max", 0.9}, {"step", 0.1}}},
+                    {"sensor_lags", {{"min", 1}, {"max", 2}}},
+                    {"evaluations", 3},
+                    {"parsimony_cm_per_parameter", 0.001},
+                    {"training", {{"iterations", 5}}}};
+  return spec.dump(2);
+}
+
+TEST_F(CliTest, SearchWritesTheChosenStructureAsASpecThatTrainReads) {
+  const std::string log = Path("train.csv"), check = Path("check.csv");
+  ASSERT_EQ(Run("excite -q --seed 21 --duration 3600 -o " + log).code, 0);
+  ASSERT_EQ(Run("excite -q --seed 22 --duration 1800 -o " + check).code, 0);
+  WriteFileAtomically(Path("spec.json"), SmallSearchSpec());
+  fs::create_directories(Path("out"));
+  const Result r = Run("search -q --only x12 --config " + Path("spec.json") + " --log " + log +
+                       " --check " + check + " --out " + Path("out"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(ReadFile(Path("out/structure-search.json")));
+  ASSERT_EQ(report.size(), 1u);
+  const auto& candidates = report[0]["candidates"];
+  ASSERT_GE(candidates.size(), 2u);
+  // The chosen candidate has the lowest objective among those that succeeded.
+  double best = INFINITY;
+  for (const auto& c : candidates) {
+    if (c["ok"]) best = std::min(best, static_cast<double>(c["objective_cm"]));
+  }
+  EXPECT_EQ(static_cast<double>(report[0]["chosen"]["objective_cm"]), best);
+  EXPECT_NE(ReadFile(Path("out/structure-search.md")).find("| x12"), std::string::npos);
+
+  // The spec names the chosen lag depth and radius; train reads it.
+  const auto chosen = nlohmann::json::parse(ReadFile(Path("out/spec.json")));
+  const auto& x12 = chosen["observers"][0];
+  EXPECT_EQ(x12["name"], "x12");
+  int sensor_lags = 0;
+  for (const auto& reg : x12["regressors"]) {
+    if (reg["signal"] == "h2_cm") sensor_lags = std::max(sensor_lags, static_cast<int>(reg["lag"]));
+  }
+  EXPECT_EQ(sensor_lags, static_cast<int>(report[0]["chosen"]["sensor_lags"]));
+  EXPECT_EQ(static_cast<double>(x12["training"]["radius"]),
+            static_cast<double>(report[0]["chosen"]["radius"]));
+  const Result t = Run("train -q --only x12 --config " + Path("out/spec.json") + " --log " + log +
+                       " --check " + check + " --out " + Path("out"));
+  ASSERT_EQ(t.code, 0) << t.err;
+  const auto model = nlohmann::json::parse(ReadFile(Path("out/x12.json")));
+  EXPECT_EQ(model["inputs"].size(), x12["regressors"].size());
+}
+
+TEST_F(CliTest, ValidateGatesOnTheFreeRunRmse) {
+  const std::string log = Path("train.csv"), check = Path("check.csv");
+  ASSERT_EQ(Run("excite -q --seed 31 --duration 3600 -o " + log).code, 0);
+  ASSERT_EQ(Run("excite -q --seed 32 --duration 1800 -o " + check).code, 0);
+  WriteFileAtomically(Path("spec.json"), SmallSearchSpec());
+  ASSERT_EQ(Run("train -q --only x32 --config " + Path("spec.json") + " --log " + log +
+                " --check " + check + " --out " + dir_.string())
+                .code,
+            0);
+  const Result pass = Run("validate --models " + dir_.string() + " --log " + check +
+                          " --reference true --max-rmse 50 --report " + Path("v"));
+  ASSERT_EQ(pass.code, 0) << pass.err;
+  EXPECT_NE(pass.out.find("x32"), std::string::npos);
+  const auto report = nlohmann::json::parse(ReadFile(Path("v.json")));
+  EXPECT_TRUE(report["passed"]);
+  const double rmse = report["results"][0]["free_run_rmse_cm"];
+  EXPECT_GT(rmse, 0.0);
+  // A bound below the measured figure fails, and the message names the model and the log.
+  const Result fail = Run("validate -q --models " + Path("x32.json") + " --log " + check +
+                          " --reference true --max-rmse " + std::to_string(rmse / 2));
+  EXPECT_EQ(fail.code, 1);
+  EXPECT_NE(fail.err.find("x32 on " + check), std::string::npos) << fail.err;
+  // A static model is refused.
+  EXPECT_EQ(Run("validate --models models/plant/ttilp.json --log " + check).code, 1);
 }
 
 }  // namespace

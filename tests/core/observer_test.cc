@@ -162,6 +162,18 @@ TEST(ObserverSpec, ErrorsNameTheJsonPath) {
             "spec.json: /observers/1/name");
   EXPECT_EQ(SpecErrorWhere("[]", &what), "spec.json: /observers");
   try {
+    ParseObserverSpec(
+        R"({"schema": "anfis.observers/1", "search": [1], "observers": )" + obs(ok_reg) + "}",
+        "s.json");
+    FAIL() << "a search that is not an object was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "s.json: /search");
+  }
+  // The default spec carries the search object for anfis search, verbatim.
+  const ObserverSpecSet defaults = LoadObserverSpec("models/observers.json");
+  EXPECT_TRUE(defaults.search.contains("radius"));
+  EXPECT_TRUE(defaults.search.contains("sensor_lags"));
+  try {
     ParseObserverSpec(R"({"schema": "anfis.observers/2", "observers": []})", "s.json");
     FAIL() << "wrong schema accepted";
   } catch (const Error& e) {

@@ -59,6 +59,9 @@ struct ObserverSpecSet {
   std::string source;  // the file (or text source) it came from, for messages
   std::string description;
   std::vector<ObserverSpec> observers;
+  // The spec's "search" object (structure search, cli/search.cc, docs/observers.md), kept as JSON
+  // for the caller; {} when absent.
+  nlohmann::json search = nlohmann::json::object();
 
   // Index of the observer with this name, or -1.
   int IndexOf(const std::string& name) const;

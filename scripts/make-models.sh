@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Retrains the committed default observers in models/observers/ (or in the folder given as $2)
+# from the committed logs in data/: the structure search (anfis search, NLopt) on the training
+# and validation logs, then the final training of the chosen structures, then the free-run
+# evaluation on the held-out logs. The models are byte-identical on every run (the reports also
+# hold wall times).
+set -euo pipefail
+anfis=${1:?usage: make-models.sh <anfis binary> [out dir]}
+out=${2:-models/observers}
+mkdir -p "$out"
+quiet=()
+[ -n "${CI:-}" ] && quiet=(--quiet)
+
+train=(data/openloop-train-seed1.csv data/openloop-train-seed2.csv data/openloop-train-seed3.csv)
+check=(data/openloop-validation-seed101.csv data/closedloop-validation-*.csv)
+heldout=(data/openloop-test-seed201.csv data/closedloop-no-fault.csv
+         data/closedloop-stuck-at-minimum.csv data/closedloop-stuck-at-maximum.csv
+         data/closedloop-stuck-at-last-position.csv data/closedloop-controller-failure.csv)
+
+"$anfis" search --config models/observers.json --log "${train[@]}" --check "${check[@]}" \
+  --out "$out" "${quiet[@]}"
+"$anfis" train --config "$out/spec.json" --log "${train[@]}" --check "${check[@]}" \
+  --out "$out" "${quiet[@]}"
+# Pictures (gnuplot): the MFs of every observer over the training range (the paper's Figs. 7-8)
+# and its free run against the true level on the held-out open-loop log and a held-out fault.
+if command -v gnuplot > /dev/null; then
+  scripts/plot-observers.sh "$anfis" "$out" "${train[0]}" data/openloop-test-seed201.csv \
+    data/closedloop-stuck-at-maximum.csv
+fi
+# Acceptance on the held-out logs (issue 3: free-run RMSE <= 0.6 cm, no divergence).
+"$anfis" validate --models "$out" --log "${heldout[@]}" --reference true --max-rmse 0.6 \
+  --report "$out/heldout-validation"
