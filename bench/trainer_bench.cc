@@ -114,7 +114,10 @@ BENCHMARK(BM_MackeyGlassTrain)
     ->Iterations(1);
 
 // One hybrid iteration (LS, Ceres step, LS, RMSE) on N samples of a smooth 4-input map, with a
-// 20-rule scatter model.
+// 20-rule scatter model. Args {N, cap}: cap = premise_max_samples (0: the Ceres step sees every
+// row, its Jacobian is 8 N P bytes; else an evenly strided subset of that many rows, so that the
+// memory is bounded and only the blocked least squares and the RMSE see all N rows). Peak RSS is
+// per process: run one N per process to read it.
 void BM_HybridIterationScaling(benchmark::State& state) {
   const size_t n = static_cast<size_t>(state.range(0));
   anfis::Random rng(42);
@@ -137,6 +140,7 @@ void BM_HybridIterationScaling(benchmark::State& state) {
   TrainOptions options;
   options.max_iterations = 1;
   options.ceres_iterations_per_step = 1;
+  options.premise_max_samples = static_cast<size_t>(state.range(1));
   for (auto _ : state) {
     AnfisModel model = initial;
     const TrainSummary s = TrainHybrid(data, nullptr, options, &model);
@@ -146,8 +150,8 @@ void BM_HybridIterationScaling(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(n));
 }
 BENCHMARK(BM_HybridIterationScaling)
-    ->RangeMultiplier(10)
-    ->Range(1000, 1000000)
+    ->ArgNames({"n", "cap"})
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 10000}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -5,8 +5,8 @@
 // for every signal the spec lists at lag 0), trains each candidate with TrainObserver on the
 // training logs and scores it by its free-run RMSE on the checking logs (against the measured
 // level, as on a rig) plus the stated parsimony penalty per parameter. A candidate that diverges
-// on any checking log fails. Writes the chosen structures as a spec for `anfis train`, and a
-// report (Markdown and JSON) listing every candidate tried.
+// on any checking or training log fails. Writes the chosen structures as a spec for `anfis train`,
+// and a report (Markdown and JSON) listing every candidate tried.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -103,11 +103,23 @@ std::string Fixed(double v, int decimals) {
   return buf;
 }
 
-// Free-run RMSE over every checking log (sample-weighted), cm, against the measured level; the
-// first divergence fails the candidate.
+// Free-run RMSE over every checking log (sample-weighted), cm, against the measured level; a
+// divergence on any checking or training log fails the candidate (a whole-log free run over the
+// training logs is not what training fits: hybrid learning is one-step, the output-error step
+// sees windows, so a slow drift shows only there).
 trainer::StructureEvaluation Score(const AnfisModel& model,
+                                   const std::vector<SourcedLog>& train_logs,
                                    const std::vector<SourcedLog>& check_logs) {
   trainer::StructureEvaluation e;
+  for (const SourcedLog& l : train_logs) {
+    const ObserverEvalResult r = EvaluateObserver(model, l.log, l.source);
+    if (r.diverged) {
+      e.ok = false;
+      e.note = "diverged on training log " + std::filesystem::path(l.source).filename().string() +
+               " at " + Fixed(r.divergence_time_s, 0) + " s";
+      return e;
+    }
+  }
   double sq = 0.0, n = 0.0;
   for (const SourcedLog& l : check_logs) {
     const ObserverEvalResult r = EvaluateObserver(model, l.log, l.source);
@@ -211,6 +223,8 @@ void RegisterSearch(CLI::App& app) {
       }
       ProgressOptions progress_options;
       if (args->quiet) progress_options.mode = ProgressMode::kQuiet;
+      progress_options.unit = "candidate";
+      progress_options.line_every = 1;  // a candidate takes tens of seconds: a line for each
       ProgressReporter progress(base.name + " search", static_cast<size_t>(config.evaluations),
                                 progress_options);
       size_t calls = 0;
@@ -223,7 +237,7 @@ void RegisterSearch(CLI::App& app) {
         const ObserverSpec spec = WithSensorLags(base, static_cast<int>(p[1]));
         const trainer::ObserverTrainingResult r =
             trainer::TrainObserver(spec, options, train_logs, check_logs);
-        trainer::StructureEvaluation e = Score(r.model, check_logs);
+        trainer::StructureEvaluation e = Score(r.model, train_logs, check_logs);
         e.rules = r.model.num_rules();
         e.parameters = r.hybrid.num_premise_parameters + r.hybrid.num_consequent_parameters;
         return e;
@@ -314,7 +328,8 @@ void RegisterSearch(CLI::App& app) {
         " evaluations per observer. Score: free-run RMSE against the measured level over the "
         "checking logs + " +
         Fixed(config.parsimony_cm * 1e4, 1) +
-        "e-4 cm per parameter; a divergence on any checking log fails the candidate. MFs per "
+        "e-4 cm per parameter; a divergence in the whole-log free run on any checking or "
+        "training log fails the candidate. MFs per "
         "input = rules (scatter partition).\n\n";
     const std::filesystem::path out(args->out);
     WriteFileAtomically((out / "spec.json").string(), DumpJson(spec_out));

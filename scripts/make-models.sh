@@ -27,6 +27,8 @@ if command -v gnuplot > /dev/null; then
   scripts/plot-observers.sh "$anfis" "$out" "${train[0]}" data/openloop-test-seed201.csv \
     data/closedloop-stuck-at-maximum.csv
 fi
-# Acceptance on the held-out logs (issue 3: free-run RMSE <= 0.6 cm, no divergence).
+# Acceptance on the held-out logs (issue 3: free-run RMSE <= 0.6 cm, no divergence). A failure is
+# reported (here and in heldout-validation.md) but does not stop the retraining: the models are
+# what they are, and `anfis validate` is the gate a CI job runs on them.
 "$anfis" validate --models "$out" --log "${heldout[@]}" --reference true --max-rmse 0.6 \
-  --report "$out/heldout-validation"
+  --report "$out/heldout-validation" || echo "make-models: the held-out acceptance FAILED" >&2

@@ -234,11 +234,13 @@ class OutputErrorCost final : public ceres::CostFunction {
 // After every LM iteration: the checking free run, the best parameters so far, patience.
 class SelectionCallback final : public ceres::IterationCallback {
  public:
-  SelectionCallback(const AnfisModel& model, const OutputErrorProblem* check,
-                    const OutputErrorOptions& options, const double* theta, size_t num_residuals,
-                    Clock::time_point start, OutputErrorSummary* summary)
+  SelectionCallback(const AnfisModel& model, const OutputErrorProblem& train,
+                    const OutputErrorProblem* check, const OutputErrorOptions& options,
+                    const double* theta, size_t num_residuals, Clock::time_point start,
+                    OutputErrorSummary* summary)
       : model_(model),
         layout_(LayoutOf(model)),
+        train_(train),
         check_(check),
         options_(options),
         theta_(theta),
@@ -254,7 +256,12 @@ class SelectionCallback final : public ceres::IterationCallback {
     it.check_rmse = check_ == nullptr
                         ? std::numeric_limits<double>::quiet_NaN()
                         : FreeRunRmse(model_, *check_, 0, options_.band_min, options_.band_max);
-    const double criterion = check_ == nullptr ? it.train_rmse : it.check_rmse;
+    it.train_diverged =
+        options_.require_stable_training_run &&
+        !std::isfinite(FreeRunRmse(model_, train_, 0, options_.band_min, options_.band_max));
+    const double criterion = it.train_diverged   ? std::numeric_limits<double>::infinity()
+                             : check_ == nullptr ? it.train_rmse
+                                                 : it.check_rmse;
     if (summary_->iterations.empty() || criterion < best_criterion_) {
       best_criterion_ = criterion;
       best_theta_.assign(theta_, theta_ + layout_.size());
@@ -286,6 +293,7 @@ class SelectionCallback final : public ceres::IterationCallback {
  private:
   AnfisModel model_;
   JointLayout layout_;
+  const OutputErrorProblem& train_;
   const OutputErrorProblem* check_;
   const OutputErrorOptions& options_;
   const double* theta_;
@@ -434,8 +442,8 @@ OutputErrorSummary RefineOutputError(const OutputErrorProblem& train,
       problem.SetParameterLowerBound(theta.data(), static_cast<int>(p), lower[p]);
     }
   }
-  SelectionCallback selection(*model, check, options, theta.data(), summary.num_residuals, start,
-                              &summary);
+  SelectionCallback selection(*model, train, check, options, theta.data(), summary.num_residuals,
+                              start, &summary);
   ceres::Solver::Options solver;
   solver.minimizer_type = ceres::TRUST_REGION;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;

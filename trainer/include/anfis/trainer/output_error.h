@@ -33,8 +33,10 @@
 // each checking trajectory whole (one window per trajectory, no saturation: leaving the band is a
 // divergence and makes the RMSE +inf); the parameters with the lowest checking free-run RMSE are
 // returned (the starting model included, so refinement can only improve that figure), and the run
-// stops after `patience` iterations without improvement. Without checking data the lowest windowed
-// training cost is returned. A Ceres failure never yields a broken model.
+// stops after `patience` iterations without improvement. With require_stable_training_run, an
+// iterate whose whole-run free run diverges on a training trajectory is not eligible: windows
+// alone cannot see a drift that takes longer than a window to build up. Without checking data the
+// lowest windowed training cost is returned. A Ceres failure never yields a broken model.
 #pragma once
 
 #include <cstddef>
@@ -70,9 +72,10 @@ struct OutputErrorProblem {
 };
 
 struct OutputErrorIteration {
-  int iteration = 0;        // 0 = the starting model
-  double train_rmse = 0.0;  // windowed free-run RMSE on the training problem, units of y
-  double check_rmse = 0.0;  // whole-run free-run RMSE on the checking problem; NaN without one
+  int iteration = 0;            // 0 = the starting model
+  double train_rmse = 0.0;      // windowed free-run RMSE on the training problem, units of y
+  double check_rmse = 0.0;      // whole-run free-run RMSE on the checking problem; NaN without one
+  bool train_diverged = false;  // the whole-run free run over the training trajectories diverged
   bool is_best = false;
   double elapsed_s = 0.0;
 };
@@ -89,6 +92,10 @@ struct OutputErrorOptions {
   double initial_trust_region = 1e3;  // LM initial trust-region radius (> 0)
   double function_tolerance = 1e-9;   // Ceres relative cost-change tolerance (> 0)
   int num_threads = 2;                // >= 1; results do not depend on it
+  // Only parameters whose whole-run free run over every *training* trajectory stays in the band
+  // can be selected (a model that diverges on its own training logs is fragile, whatever its
+  // checking error).
+  bool require_stable_training_run = true;
   // Called once per iteration (0 included), on the calling thread.
   std::function<void(const OutputErrorIteration&)> progress;
 
