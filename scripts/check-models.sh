@@ -11,6 +11,7 @@ trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$tmp/models"
 cp -r data scripts "$tmp/"
 cp models/observers.json "$tmp/models/"
+start=$(date +%s)
 (cd "$tmp" && CI=true scripts/make-models.sh "$anfis" models/observers > "$tmp/log.txt" 2>&1) || {
   tail -20 "$tmp/log.txt" >&2
   echo "check-models: make-models failed" >&2
@@ -25,5 +26,6 @@ for f in models/observers/spec.json models/observers/x*.json; do
     status=1
   fi
 done
-[ $status -eq 0 ] && echo "check-models: models/observers/ is reproducible ($count files identical)"
+[ $status -eq 0 ] && echo "check-models: models/observers/ is reproducible ($count files identical;" \
+  "make models took $(($(date +%s) - start)) s)"
 exit $status

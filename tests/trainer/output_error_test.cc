@@ -161,6 +161,47 @@ TEST(RefineOutputError, RemovesTheFreeRunBiasOfSeriesParallelTrainingOnNoisyLeve
   EXPECT_NEAR(FreeRunRmse(model, check_problem, 0, -10, 70), summary.best_check_rmse, 1e-12);
 }
 
+TEST(RefineOutputError, StartOffsetsTeachConvergenceFromAWrongInitialEstimate) {
+  const Tank tank = SimulateTank(61, 3000, 0.3);
+  const Tank check = SimulateTank(62, 1500, 0.3);
+  const AnfisModel start = SeriesParallelModel(tank.data, check.data, 10, 1e-6);
+  const OutputErrorProblem train_problem = WholeProblem(tank.data);
+  const OutputErrorProblem check_problem = WholeProblem(check.data);
+  OutputErrorOptions options;
+  options.window_samples = 300;
+  options.max_iterations = 30;
+  options.start_offsets = {-6.0, 6.0};
+  AnfisModel model = start;
+  const OutputErrorSummary summary =
+      RefineOutputError(train_problem, &check_problem, options, &model);
+  EXPECT_EQ(summary.num_residuals, 3u * 3000u);  // every window from the level and +-6 cm
+  // The copies really start off the level: the first residual of the -6 cm copy of window 0 is
+  // F(level - 6) - y, about dF/dself * 6 cm (dF/dself ~ 1 for a tank) below the unperturbed one.
+  Eigen::VectorXd r;
+  RowMatrix j;
+  OutputErrorJacobian(model, train_problem, options, &r, &j);
+  ASSERT_EQ(r.size(), 9000);
+  EXPECT_NEAR(r(3000) - r(0), -6.0, 0.5);
+  EXPECT_NEAR(r(6000) - r(0), 6.0, 0.5);
+
+  // Started 6 cm off on an unseen log, the observer converges to the true level: 400 samples
+  // later its error is a small part of the initial one.
+  for (double off : {-6.0, 6.0}) {
+    Dataset shifted = check.data;
+    shifted.x(0, 0) += off;
+    std::vector<double> estimate;
+    ASSERT_TRUE(RunFree(model, WholeProblem(shifted), 0, -10, 70, &estimate));
+    EXPECT_NEAR(estimate[0] - check.truth[0], off, 2.0);
+    double late = 0.0;
+    for (size_t k = 400; k < 500; ++k)
+      late = std::max(late, std::fabs(estimate[k] - check.truth[k]));
+    EXPECT_LT(late, 1.0) << "offset " << off;
+  }
+  // Invalid offsets are refused before any work.
+  options.start_offsets = {std::numeric_limits<double>::infinity()};
+  EXPECT_THROW(RefineOutputError(train_problem, nullptr, options, &model), Error);
+}
+
 TEST(RefineOutputError, IsBitIdenticalForAnyThreadCount) {
   const Tank tank = SimulateTank(21, 1500, 0.3);
   const Tank check = SimulateTank(22, 800, 0.3);

@@ -30,7 +30,7 @@ ObserverTrainingOptions ParseObserverTraining(const nlohmann::json& training,
   j.RequireObject();
   j.RejectUnknownKeys({"init", "radius", "mfs", "ridge", "iterations", "patience",
                        "premise_max_samples", "output_error", "oe_iterations", "oe_patience",
-                       "oe_window_s", "oe_max_samples"});
+                       "oe_window_s", "oe_max_samples", "oe_start_offsets_cm"});
   if (j.Has("init")) t.init = j["init"].Choice({"subclust", "grid"});
   if (j.Has("radius")) t.radius = j["radius"].NumberInRange(1e-3, 1.0);
   if (j.Has("mfs")) t.mfs = static_cast<size_t>(j["mfs"].IntegerInRange(1, 16));
@@ -57,6 +57,14 @@ ObserverTrainingOptions ParseObserverTraining(const nlohmann::json& training,
     t.refinement.max_residuals =
         static_cast<size_t>(j["oe_max_samples"].IntegerInRange(0, 1LL << 40));
   }
+  if (j.Has("oe_start_offsets_cm")) {
+    t.refinement.start_offsets = j["oe_start_offsets_cm"].NumberArray(0);
+    for (double d : t.refinement.start_offsets) {
+      if (std::fabs(d) > 100.0) {
+        j["oe_start_offsets_cm"].Fail("offsets must be within +-100 cm");
+      }
+    }
+  }
   return t;
 }
 
@@ -79,6 +87,7 @@ nlohmann::ordered_json ObserverTrainingJson(const ObserverTrainingOptions& t,
   j["oe_window_s"] =
       static_cast<double>(t.refinement.window_samples) * (sample_time_s > 0 ? sample_time_s : 1.0);
   j["oe_max_samples"] = t.refinement.max_residuals;
+  j["oe_start_offsets_cm"] = t.refinement.start_offsets;
   return j;
 }
 

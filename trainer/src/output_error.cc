@@ -27,21 +27,32 @@ double Seconds(Clock::time_point since) {
 }
 
 // A window: rows [begin, begin + size) of the data set, whose Jacobian rows start at `offset` of
-// the stacked residual vector.
+// the stacked residual vector; its free run starts from the log's level + start_offset.
 struct Window {
   size_t begin = 0;
   size_t size = 0;
   size_t offset = 0;
+  double start_offset = 0.0;
 };
 
-// Windows of `window` rows (0: whole trajectories), then, when max_rows > 0 and they hold more,
-// an evenly strided subset of them holding at most max_rows rows (whole windows only).
-std::vector<Window> MakeWindows(const OutputErrorProblem& problem, size_t window, size_t max_rows) {
+// Windows of `window` rows (0: whole trajectories), each once from the log's level and once more
+// per entry of start_offsets, then, when max_rows > 0 and they hold more, an evenly strided
+// subset of them holding at most max_rows rows (whole windows only).
+std::vector<Window> MakeWindows(const OutputErrorProblem& problem, size_t window, size_t max_rows,
+                                const std::vector<double>& start_offsets = {}) {
   std::vector<Window> all;
   for (const Trajectory& t : problem.trajectories) {
     const size_t w = window == 0 ? t.num_rows : window;
     for (size_t b = 0; b < t.num_rows; b += w) {
-      all.push_back({t.first_row + b, std::min(w, t.num_rows - b), 0});
+      all.push_back({t.first_row + b, std::min(w, t.num_rows - b), 0, 0.0});
+    }
+  }
+  const size_t unperturbed = all.size();
+  for (double d : start_offsets) {
+    for (size_t i = 0; i < unperturbed; ++i) {
+      Window copy = all[i];
+      copy.start_offset = d;
+      all.push_back(copy);
     }
   }
   size_t total = 0;
@@ -127,7 +138,7 @@ bool RunWindow(const AnfisModel& model, const OutputErrorProblem& problem, const
       x[i] = data.x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i));
     for (const RecurrentInput& r : problem.recurrent) {
       const size_t lag = static_cast<size_t>(r.lag);
-      if (m >= lag) x[r.column] = xhat[m - lag];
+      x[r.column] = m >= lag ? xhat[m - lag] : x[r.column] + window.start_offset;
     }
     double y = 0.0;
     const runtime::SugenoStatus status =
@@ -255,10 +266,12 @@ class SelectionCallback final : public ceres::IterationCallback {
     it.train_rmse = std::sqrt(2.0 * s.cost / static_cast<double>(num_residuals_));
     it.check_rmse = check_ == nullptr
                         ? std::numeric_limits<double>::quiet_NaN()
-                        : FreeRunRmse(model_, *check_, 0, options_.band_min, options_.band_max);
+                        : FreeRunRmse(model_, *check_, 0, options_.band_min, options_.band_max,
+                                      options_.start_offsets);
     it.train_diverged =
         options_.require_stable_training_run &&
-        !std::isfinite(FreeRunRmse(model_, train_, 0, options_.band_min, options_.band_max));
+        !std::isfinite(FreeRunRmse(model_, train_, 0, options_.band_min, options_.band_max,
+                                   options_.start_offsets));
     const double criterion = it.train_diverged   ? std::numeric_limits<double>::infinity()
                              : check_ == nullptr ? it.train_rmse
                                                  : it.check_rmse;
@@ -367,6 +380,9 @@ bool OutputErrorOptions::IsValid(std::string* error) const {
   if (!(initial_trust_region > 0.0)) return fail("initial_trust_region must be > 0");
   if (!(function_tolerance > 0.0)) return fail("function_tolerance must be > 0");
   if (num_threads < 1) return fail("num_threads must be >= 1");
+  for (double d : start_offsets) {
+    if (!std::isfinite(d)) return fail("start_offsets must be finite");
+  }
   return true;
 }
 
@@ -384,9 +400,10 @@ bool RunFree(const AnfisModel& model, const OutputErrorProblem& problem, size_t 
 }
 
 double FreeRunRmse(const AnfisModel& model, const OutputErrorProblem& problem,
-                   size_t window_samples, double band_min, double band_max) {
+                   size_t window_samples, double band_min, double band_max,
+                   const std::vector<double>& start_offsets) {
   const JointLayout layout = LayoutOf(model);
-  const std::vector<Window> windows = MakeWindows(problem, window_samples, 0);
+  const std::vector<Window> windows = MakeWindows(problem, window_samples, 0, start_offsets);
   std::vector<double> residuals(TotalRows(windows));
   if (!RunWindows(model, problem, windows, /*saturate=*/false, band_min, band_max, layout, 1,
                   residuals.data(), nullptr, nullptr)) {
@@ -403,7 +420,7 @@ void OutputErrorJacobian(const AnfisModel& model, const OutputErrorProblem& prob
   CheckProblem(problem, model, "output-error Jacobian");
   const JointLayout layout = LayoutOf(model);
   const std::vector<Window> windows =
-      MakeWindows(problem, options.window_samples, options.max_residuals);
+      MakeWindows(problem, options.window_samples, options.max_residuals, options.start_offsets);
   const size_t n = TotalRows(windows);
   residuals->resize(static_cast<Eigen::Index>(n));
   jacobian->resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(layout.size()));
@@ -425,7 +442,8 @@ OutputErrorSummary RefineOutputError(const OutputErrorProblem& train,
 
   OutputErrorSummary summary;
   const JointLayout layout = LayoutOf(*model);
-  std::vector<Window> windows = MakeWindows(train, options.window_samples, options.max_residuals);
+  std::vector<Window> windows =
+      MakeWindows(train, options.window_samples, options.max_residuals, options.start_offsets);
   summary.num_residuals = TotalRows(windows);
   summary.num_parameters = layout.size();
 
@@ -478,7 +496,8 @@ OutputErrorSummary RefineOutputError(const OutputErrorProblem& train,
     summary.initial_train_rmse = summary.best_train_rmse = std::numeric_limits<double>::infinity();
     summary.initial_check_rmse = summary.best_check_rmse =
         check == nullptr ? std::numeric_limits<double>::quiet_NaN()
-                         : FreeRunRmse(*model, *check, 0, options.band_min, options.band_max);
+                         : FreeRunRmse(*model, *check, 0, options.band_min, options.band_max,
+                                       options.start_offsets);
   } else {
     SetJoint(selection.best_theta().data(), layout, model);
   }

@@ -96,6 +96,13 @@ struct OutputErrorOptions {
   // can be selected (a model that diverges on its own training logs is fragile, whatever its
   // checking error).
   bool require_stable_training_run = true;
+  // Training windows run once from the log's level and once more from the level + each of these
+  // offsets (units of y, e.g. {-5, 5} cm): an observer must converge from a wrong initial
+  // estimate, and these windows are the data that teach it to (the states off the logged
+  // trajectory are otherwise never visited, and a free run that leaves it has nothing to pull it
+  // back). The selection then also measures the checking (and the training-stability) run from
+  // each offset, pooled with the run from the level.
+  std::vector<double> start_offsets;
   // Called once per iteration (0 included), on the calling thread.
   std::function<void(const OutputErrorIteration&)> progress;
 
@@ -122,9 +129,11 @@ struct OutputErrorSummary {
 bool RunFree(const AnfisModel& model, const OutputErrorProblem& problem, size_t window_samples,
              double band_min, double band_max, std::vector<double>* estimate);
 
-// RMSE of RunFree against y over every trajectory row; +inf on a divergence.
+// RMSE of RunFree against y over every trajectory row; +inf on a divergence. With start_offsets
+// every window also runs from the level + each offset, all runs pooled.
 double FreeRunRmse(const AnfisModel& model, const OutputErrorProblem& problem,
-                   size_t window_samples, double band_min, double band_max);
+                   size_t window_samples, double band_min, double band_max,
+                   const std::vector<double>& start_offsets = {});
 
 // Refines *model (an observer trained in series-parallel form) in place; see above. Throws Error
 // before any work on invalid options or problems, or a model that does not match the data.
