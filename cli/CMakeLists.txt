@@ -9,7 +9,7 @@ add_executable(anfis
   fit.cc
   train.cc
   search.cc
-  validate.cc
+  accept.cc
   eval.cc)
 target_include_directories(anfis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anfis PRIVATE anfis_trainer anfis_plant_excitation anfis_plant_sim anfis_plant_control

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "accept_command.h"
 #include "anfis/core/error.h"
 #include "anfis/core/version.h"
 #include "command.h"
@@ -11,7 +12,6 @@
 #include "plot_command.h"
 #include "search_command.h"
 #include "train_command.h"
-#include "validate_command.h"
 
 namespace anfis::cli {
 
@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   anfis::cli::RegisterTrain(app);
   anfis::cli::RegisterSearch(app);
   anfis::cli::RegisterEval(app);
-  anfis::cli::RegisterValidate(app);
+  anfis::cli::RegisterAccept(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -29,6 +29,6 @@ if command -v gnuplot > /dev/null; then
 fi
 # Acceptance on the held-out logs (issue 3: free-run RMSE <= 0.6 cm, no divergence). A failure is
 # reported (here and in heldout-validation.md) but does not stop the retraining: the models are
-# what they are, and `anfis validate` is the gate a CI job runs on them.
-"$anfis" validate --models "$out" --log "${heldout[@]}" --reference true --max-rmse 0.6 \
+# what they are, and `anfis accept` is the gate a CI job runs on them.
+"$anfis" accept --models "$out" --log "${heldout[@]}" --reference true --max-rmse 0.6 \
   --report "$out/heldout-validation" || echo "make-models: the held-out acceptance FAILED" >&2

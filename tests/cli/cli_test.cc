@@ -259,7 +259,7 @@ TEST_F(CliTest, SearchWritesTheChosenStructureAsASpecThatTrainReads) {
   EXPECT_EQ(model["inputs"].size(), x12["regressors"].size());
 }
 
-TEST_F(CliTest, ValidateGatesOnTheFreeRunRmse) {
+TEST_F(CliTest, AcceptGatesOnTheFreeRunRmse) {
   const std::string log = Path("train.csv"), check = Path("check.csv");
   ASSERT_EQ(Run("excite -q --seed 31 --duration 3600 -o " + log).code, 0);
   ASSERT_EQ(Run("excite -q --seed 32 --duration 1800 -o " + check).code, 0);
@@ -268,7 +268,7 @@ TEST_F(CliTest, ValidateGatesOnTheFreeRunRmse) {
                 " --check " + check + " --out " + dir_.string())
                 .code,
             0);
-  const Result pass = Run("validate --models " + dir_.string() + " --log " + check +
+  const Result pass = Run("accept --models " + dir_.string() + " --log " + check +
                           " --reference true --max-rmse 50 --report " + Path("v"));
   ASSERT_EQ(pass.code, 0) << pass.err;
   EXPECT_NE(pass.out.find("x32"), std::string::npos);
@@ -277,12 +277,12 @@ TEST_F(CliTest, ValidateGatesOnTheFreeRunRmse) {
   const double rmse = report["results"][0]["free_run_rmse_cm"];
   EXPECT_GT(rmse, 0.0);
   // A bound below the measured figure fails, and the message names the model and the log.
-  const Result fail = Run("validate -q --models " + Path("x32.json") + " --log " + check +
+  const Result fail = Run("accept -q --models " + Path("x32.json") + " --log " + check +
                           " --reference true --max-rmse " + std::to_string(rmse / 2));
   EXPECT_EQ(fail.code, 1);
   EXPECT_NE(fail.err.find("x32 on " + check), std::string::npos) << fail.err;
   // A static model is refused.
-  EXPECT_EQ(Run("validate --models models/plant/ttilp.json --log " + check).code, 1);
+  EXPECT_EQ(Run("accept --models models/plant/ttilp.json --log " + check).code, 1);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// anfis validate: every observer model on every log, in free run (the form the firmware runs),
+// anfis accept: every observer model on every log, in free run (the form the firmware runs),
 // as a table of free-run RMSE (model x log) with the acceptance rule: no divergence and
 // free-run RMSE <= --max-rmse on every log. Exits 1 when a model fails, so CI can gate on it.
 // Writes the table as Markdown and JSON when --report is given.
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "accept_command.h"
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
@@ -18,7 +19,6 @@
 #include "anfis/core/observer_data.h"
 #include "anfis/core/observer_eval.h"
 #include "anfis/core/progress.h"
-#include "validate_command.h"
 
 namespace anfis::cli {
 namespace {
@@ -53,7 +53,7 @@ std::vector<std::string> ModelFiles(const std::vector<std::string>& args) {
 
 }  // namespace
 
-void RegisterValidate(CLI::App& app) {
+void RegisterAccept(CLI::App& app) {
   struct Args {
     std::vector<std::string> models, logs;
     std::string reference = "measured";
@@ -63,7 +63,7 @@ void RegisterValidate(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "validate", "free-run RMSE of observer models on logs, with a pass/fail rule for CI");
+      "accept", "acceptance of observer models: free-run RMSE on logs, pass/fail for CI");
   cmd->add_option("--models", args->models, "observer model files or folders")->required();
   cmd->add_option("--log", args->logs, "rig log(s) (CSV)")->required();
   cmd->add_option("--reference", args->reference,
@@ -82,7 +82,7 @@ void RegisterValidate(CLI::App& app) {
     for (const std::string& f : files) {
       models.push_back(LoadModel(f));
       if (models.back().kind() != ModelKind::kObserver) {
-        throw Error(f, "is a static model; validate runs observers in free run");
+        throw Error(f, "is a static model; accept runs observers in free run");
       }
     }
     const std::vector<SourcedLog> logs = ReadLogs(args->logs);
@@ -147,7 +147,7 @@ void RegisterValidate(CLI::App& app) {
     if (!failures.empty()) {
       std::string what = std::to_string(failures.size()) + " failure(s)";
       for (const std::string& f : failures) what += "\n  " + f;
-      throw Error("validate", what);
+      throw Error("accept", what);
     }
   });
 }
