@@ -9,6 +9,7 @@ add_executable(anfis
   fit.cc
   train.cc
   search.cc
+  observer_job.cc
   accept.cc
   eval.cc)
 target_include_directories(anfis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

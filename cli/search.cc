@@ -25,6 +25,7 @@
 #include "anfis/core/progress.h"
 #include "anfis/trainer/observer_training.h"
 #include "anfis/trainer/structure_search.h"
+#include "observer_job.h"
 #include "search_command.h"
 
 namespace anfis::cli {
@@ -97,12 +98,6 @@ ObserverSpec WithSensorLags(const ObserverSpec& base, int lags) {
   return spec;
 }
 
-std::string Fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
 // Free-run RMSE over every checking log (sample-weighted), cm, against the measured level; a
 // divergence on any checking or training log fails the candidate (a whole-log free run over the
 // training logs is not what training fits: hybrid learning is one-step, the output-error step
@@ -116,7 +111,7 @@ trainer::StructureEvaluation Score(const AnfisModel& model,
     if (r.diverged) {
       e.ok = false;
       e.note = "diverged on training log " + std::filesystem::path(l.source).filename().string() +
-               " at " + Fixed(r.divergence_time_s, 0) + " s";
+               " at " + FormatFixed(r.divergence_time_s, 0) + " s";
       return e;
     }
   }
@@ -126,7 +121,7 @@ trainer::StructureEvaluation Score(const AnfisModel& model,
     if (r.diverged) {
       e.ok = false;
       e.note = "diverged on " + std::filesystem::path(l.source).filename().string() + " at " +
-               Fixed(r.divergence_time_s, 0) + " s";
+               FormatFixed(r.divergence_time_s, 0) + " s";
       return e;
     }
     sq += r.free_run_rmse * r.free_run_rmse * static_cast<double>(r.num_evaluated);
@@ -152,41 +147,18 @@ std::string SensorOf(const ObserverSpec& spec) {
 }  // namespace
 
 void RegisterSearch(CLI::App& app) {
-  struct Args {
-    std::string config = "models/observers.json";
-    std::vector<std::string> logs, check_logs, only;
-    std::string out = "models/observers";
-    int threads = 2;
-    bool quiet = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<ObserverJobArgs>();
   CLI::App* cmd = app.add_subcommand(
       "search", "structure search (radius, sensor lags) of the observers with NLopt");
-  cmd->add_option("--config", args->config, "observer spec (JSON) with a \"search\" object")
-      ->capture_default_str();
-  cmd->add_option("--log", args->logs, "training log(s) (CSV)")->required();
-  cmd->add_option("--check", args->check_logs, "checking log(s): the free-run score")->required();
-  cmd->add_option("--only", args->only, "search only these observers")->delimiter(',');
-  cmd->add_option("--out", args->out,
-                  "output folder: spec.json (the chosen structures) and structure-search.md/json")
-      ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "worker threads (the result does not depend on it)")
-      ->check(CLI::Range(1, 64));
-  cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
+  args->Add(cmd, "observer spec (JSON) with a \"search\" object",
+            "checking log(s): the free-run score", /*check_required=*/true,
+            "output folder: spec.json (the chosen structures) and structure-search.md/json");
   cmd->callback([args] {
-    const ObserverSpecSet specs = LoadObserverSpec(args->config);
+    const ObserverJob job = LoadObserverJob(*args);
+    const ObserverSpecSet& specs = job.specs;
     const SearchConfig config = ParseSearch(specs.search, args->config);
-    for (const std::string& name : args->only) {
-      if (specs.IndexOf(name) < 0)
-        throw Error("--only", "no observer \"" + name + "\" in " + args->config);
-    }
-    if (!std::filesystem::is_directory(args->out)) {
-      throw Error("--out", "\"" + args->out + "\" is not a folder");
-    }
-    const std::vector<SourcedLog> train_logs = ReadLogs(args->logs);
-    const std::vector<SourcedLog> check_logs = ReadLogs(args->check_logs);
-    for (const SourcedLog& l : train_logs) CheckSpecAgainstLog(specs, l.log, l.source);
-    for (const SourcedLog& l : check_logs) CheckSpecAgainstLog(specs, l.log, l.source);
+    const std::vector<SourcedLog>& train_logs = job.train_logs;
+    const std::vector<SourcedLog>& check_logs = job.check_logs;
     const double dt = train_logs.front().log.SampleTime();
 
     const std::vector<trainer::SearchVariable> space = {
@@ -207,10 +179,7 @@ void RegisterSearch(CLI::App& app) {
     nlohmann::ordered_json report = nlohmann::ordered_json::array();
     for (size_t i = 0; i < specs.observers.size(); ++i) {
       const ObserverSpec& base = specs.observers[i];
-      if (!args->only.empty() &&
-          std::find(args->only.begin(), args->only.end(), base.name) == args->only.end()) {
-        continue;
-      }
+      if (!job.Selected(base.name)) continue;
       const std::string where = args->config + " (observer " + base.name + ", training)";
       nlohmann::json search_training = base.training;
       search_training.merge_patch(config.training);
@@ -247,9 +216,10 @@ void RegisterSearch(CLI::App& app) {
       options.parsimony_per_parameter = config.parsimony_cm;
       options.progress = [&](const trainer::SearchCandidate& c) {
         ++calls;
-        progress.Update(calls, "radius " + Fixed(c.point[0], 2) + " lags " + Fixed(c.point[1], 0) +
-                                   " rules " + std::to_string(c.evaluation.rules) + " RMSE " +
-                                   (c.evaluation.ok ? Fixed(c.evaluation.error, 4) : "failed"));
+        progress.Update(
+            calls, "radius " + FormatFixed(c.point[0], 2) + " lags " + FormatFixed(c.point[1], 0) +
+                       " rules " + std::to_string(c.evaluation.rules) + " RMSE " +
+                       (c.evaluation.ok ? FormatFixed(c.evaluation.error, 4) : "failed"));
       };
       const trainer::StructureSearchSummary summary =
           trainer::SearchStructure(space, evaluate, options);
@@ -264,11 +234,12 @@ void RegisterSearch(CLI::App& app) {
       nlohmann::ordered_json& o = spec_out["observers"][i];
       o["regressors"] = RegressorsJson(chosen);
       if (!o.contains("training")) o["training"] = nlohmann::ordered_json::object();
-      o["training"]["radius"] = std::stod(Fixed(best->point[0], 4));
+      o["training"]["radius"] = std::stod(FormatFixed(best->point[0], 4));
 
       table.AddRow({base.name, base.output, SensorOf(base), std::to_string(best->evaluation.rules),
-                    std::to_string(best->evaluation.rules), Fixed(best->point[1], 0),
-                    std::to_string(best->evaluation.parameters), Fixed(best->evaluation.error, 4),
+                    std::to_string(best->evaluation.rules), FormatFixed(best->point[1], 0),
+                    std::to_string(best->evaluation.parameters),
+                    FormatFixed(best->evaluation.error, 4),
                     std::to_string(summary.candidates.size())});
       SummaryTable cands({{"#"},
                           {"radius"},
@@ -282,12 +253,12 @@ void RegisterSearch(CLI::App& app) {
       nlohmann::ordered_json cand_json = nlohmann::ordered_json::array();
       for (const trainer::SearchCandidate& c : summary.candidates) {
         cands.AddRow({std::to_string(c.index) + (c.index == best->index ? " *" : ""),
-                      Fixed(c.point[0], 2), Fixed(c.point[1], 0),
+                      FormatFixed(c.point[0], 2), FormatFixed(c.point[1], 0),
                       std::to_string(c.evaluation.rules), std::to_string(c.evaluation.parameters),
-                      c.evaluation.ok ? Fixed(c.evaluation.error, 4) : "-",
-                      c.evaluation.ok ? Fixed(c.objective, 4) : "-", Fixed(c.time_s, 1),
+                      c.evaluation.ok ? FormatFixed(c.evaluation.error, 4) : "-",
+                      c.evaluation.ok ? FormatFixed(c.objective, 4) : "-", FormatFixed(c.time_s, 1),
                       c.evaluation.note});
-        nlohmann::ordered_json cj = {{"radius", std::stod(Fixed(c.point[0], 4))},
+        nlohmann::ordered_json cj = {{"radius", std::stod(FormatFixed(c.point[0], 4))},
                                      {"sensor_lags", static_cast<int>(c.point[1])},
                                      {"ok", c.evaluation.ok},
                                      {"rules", c.evaluation.rules},
@@ -305,7 +276,7 @@ void RegisterSearch(CLI::App& app) {
                  std::to_string(summary.nlopt_evaluations) + " NLopt evaluations, " +
                  std::to_string(summary.candidates.size()) + " distinct structures trained (" +
                  std::to_string(summary.repeats) + " repeats reused), " +
-                 Fixed(summary.total_time_s, 0) + " s; " + summary.termination +
+                 FormatFixed(summary.total_time_s, 0) + " s; " + summary.termination +
                  ". * = chosen.\n\n" + cands.FormatMarkdown();
       report.push_back({{"observer", base.name},
                         {"output", base.output},
@@ -321,13 +292,13 @@ void RegisterSearch(CLI::App& app) {
     const std::string intro =
         "# Structure search of the observers (the paper's Table III)\n\n`anfis search --config " +
         args->config + "`: NLopt DIRECT-L over the clustering radius in [" +
-        Fixed(config.radius_min, 2) + ", " + Fixed(config.radius_max, 2) + "] (step " +
-        Fixed(config.radius_step, 2) + ") and the sensor lag depth in [" +
+        FormatFixed(config.radius_min, 2) + ", " + FormatFixed(config.radius_max, 2) + "] (step " +
+        FormatFixed(config.radius_step, 2) + ") and the sensor lag depth in [" +
         std::to_string(config.lags_min) + ", " + std::to_string(config.lags_max) + "], " +
         std::to_string(config.evaluations) +
         " evaluations per observer. Score: free-run RMSE against the measured level over the "
         "checking logs + " +
-        Fixed(config.parsimony_cm * 1e4, 1) +
+        FormatFixed(config.parsimony_cm * 1e4, 1) +
         "e-4 cm per parameter; a divergence in the whole-log free run on any checking or "
         "training log fails the candidate. MFs per "
         "input = rules (scatter partition).\n\n";

@@ -24,6 +24,7 @@
 #include "anfis/trainer/dataset.h"
 #include "anfis/trainer/hybrid_trainer.h"
 #include "anfis/trainer/observer_training.h"
+#include "observer_job.h"
 #include "train_command.h"
 
 namespace anfis::cli {
@@ -51,49 +52,19 @@ nlohmann::ordered_json OutputErrorJson(const trainer::ObserverTrainingResult& r)
   return j;
 }
 
-std::vector<SourcedLog> ReadAll(const std::vector<std::string>& paths) { return ReadLogs(paths); }
-
-std::string Fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
 }  // namespace
 
 void RegisterTrain(CLI::App& app) {
-  struct Args {
-    std::string config = "models/observers.json";
-    std::vector<std::string> logs, check_logs, only;
-    std::string out = "models/observers";
-    int threads = 2;
-    bool quiet = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<ObserverJobArgs>();
   CLI::App* cmd =
       app.add_subcommand("train", "train the dedicated observers of a spec from rig logs");
-  cmd->add_option("--config", args->config, "observer spec (JSON)")->capture_default_str();
-  cmd->add_option("--log", args->logs, "training log(s) (CSV)")->required();
-  cmd->add_option("--check", args->check_logs,
-                  "checking log(s): model selection and free-run report");
-  cmd->add_option("--only", args->only, "train only these observers")->delimiter(',');
-  cmd->add_option("--out", args->out, "output folder")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "worker threads (the result does not depend on it)")
-      ->check(CLI::Range(1, 64));
-  cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
+  args->Add(cmd, "observer spec (JSON)", "checking log(s): model selection and free-run report",
+            /*check_required=*/false, "output folder");
   cmd->callback([args] {
-    const ObserverSpecSet specs = LoadObserverSpec(args->config);
-    for (const std::string& name : args->only) {
-      if (specs.IndexOf(name) < 0)
-        throw Error("--only", "no observer \"" + name + "\" in " + args->config);
-    }
-    const std::vector<SourcedLog> train_logs = ReadAll(args->logs);
-    const std::vector<SourcedLog> check_logs = ReadAll(args->check_logs);
-    for (const SourcedLog& l : train_logs) CheckSpecAgainstLog(specs, l.log, l.source);
-    for (const SourcedLog& l : check_logs) CheckSpecAgainstLog(specs, l.log, l.source);
-    if (!std::filesystem::is_directory(args->out)) {
-      throw Error("--out", "\"" + args->out + "\" is not a folder");
-    }
+    const ObserverJob job = LoadObserverJob(*args);
+    const ObserverSpecSet& specs = job.specs;
+    const std::vector<SourcedLog>& train_logs = job.train_logs;
+    const std::vector<SourcedLog>& check_logs = job.check_logs;
 
     SummaryTable table({{"observer", SummaryTable::Align::kLeft},
                         {"output", SummaryTable::Align::kLeft},
@@ -108,10 +79,7 @@ void RegisterTrain(CLI::App& app) {
     nlohmann::ordered_json report = nlohmann::ordered_json::array();
     for (size_t i = 0; i < specs.observers.size(); ++i) {
       const ObserverSpec& spec = specs.observers[i];
-      if (!args->only.empty() &&
-          std::find(args->only.begin(), args->only.end(), spec.name) == args->only.end()) {
-        continue;
-      }
+      if (!job.Selected(spec.name)) continue;
       trainer::ObserverTrainingOptions t = trainer::ParseObserverTraining(
           spec.training, args->config + " (observer " + spec.name + ", training)",
           train_logs.front().log.SampleTime());
@@ -190,14 +158,14 @@ void RegisterTrain(CLI::App& app) {
       SaveModel(model, path);
 
       const size_t params = summary.num_premise_parameters + summary.num_consequent_parameters;
-      table.AddRow({spec.name, spec.output, std::to_string(model.num_inputs()),
-                    std::to_string(model.num_rules()), std::to_string(params),
-                    std::to_string(summary.iterations.size() - 1),
-                    Fixed(summary.best_train_rmse, 4),
-                    summary.has_check ? Fixed(summary.best_check_rmse, 4) : "-",
-                    diverged ? std::string("diverged")
-                             : (std::isfinite(free_rmse) ? Fixed(free_rmse, 4) : std::string("-")),
-                    Fixed(summary.total_time_s, 1)});
+      table.AddRow(
+          {spec.name, spec.output, std::to_string(model.num_inputs()),
+           std::to_string(model.num_rules()), std::to_string(params),
+           std::to_string(summary.iterations.size() - 1), FormatFixed(summary.best_train_rmse, 4),
+           summary.has_check ? FormatFixed(summary.best_check_rmse, 4) : "-",
+           diverged ? std::string("diverged")
+                    : (std::isfinite(free_rmse) ? FormatFixed(free_rmse, 4) : std::string("-")),
+           FormatFixed(summary.total_time_s, 1)});
       report.push_back(
           {{"observer", spec.name},
            {"output", spec.output},
