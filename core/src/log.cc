@@ -20,6 +20,7 @@ const std::vector<std::string>& RigLogColumns() {
 namespace {
 
 using internal::Cell;
+using internal::ColumnLabel;
 using internal::IsBlankChar;
 using internal::Quoted;
 using internal::Where;
@@ -53,32 +54,22 @@ std::string FormatDouble(double v, int decimals) {
   return s;
 }
 
-std::string ColumnLabel(const std::vector<std::string>& columns, size_t c) {
-  return "column " + std::to_string(c + 1) + " " + Quoted(columns[c]);
-}
-
-// Parses a decimal number (optional sign, digits with optional point, optional exponent) with
-// std::from_chars, which ignores the C locale. Returns false with *why set when the cell is not
-// a finite double; "nan", "inf" and "infinity" parse and are then rejected as not finite.
+// A finite double, or false with *why set (internal::ParseNumber).
 bool ParseNumber(std::string_view text, double* value, std::string* why) {
-  std::string_view digits = text;
-  if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-') digits.remove_prefix(1);
-  const char* first = digits.data();
-  const char* last = first + digits.size();
-  const std::from_chars_result r = std::from_chars(first, last, *value);
-  if (r.ec == std::errc::invalid_argument || r.ptr != last) {
-    *why = "is not a number";
-    return false;
+  switch (internal::ParseNumber(text, value)) {
+    case internal::NumberStatus::kOk:
+      return true;
+    case internal::NumberStatus::kNotANumber:
+      *why = "is not a number";
+      return false;
+    case internal::NumberStatus::kOutOfRange:
+      *why = "is outside the range of a double";
+      return false;
+    case internal::NumberStatus::kNotFinite:
+      *why = "is not finite";
+      return false;
   }
-  if (r.ec == std::errc::result_out_of_range) {
-    *why = "is outside the range of a double";
-    return false;
-  }
-  if (!std::isfinite(*value)) {
-    *why = "is not finite";
-    return false;
-  }
-  return true;
+  return false;
 }
 
 }  // namespace
@@ -186,14 +177,8 @@ Log ParseLogCsv(const std::string& text, const std::string& source, const LogRea
   size_t header_line = 0;
   size_t last_content_line = 0;
   double t0 = 0.0, dt0 = 0.0;
-  while (!rest.empty()) {
-    const size_t nl = rest.find('\n');
-    std::string_view line = rest.substr(0, nl);
-    rest.remove_prefix(nl == std::string_view::npos ? rest.size() : nl + 1);
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string_view::npos || line[first] == '#') continue;  // blank or comment
+  std::string_view line;
+  while (internal::NextContentLine(&rest, &line_no, &line)) {
     last_content_line = line_no;
     internal::SplitCsvCells(line, &cells);
 

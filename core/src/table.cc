@@ -14,7 +14,10 @@ namespace anfis {
 namespace {
 
 using internal::Cell;
+using internal::ColumnLabel;
 using internal::IsBlankChar;
+using internal::NumberStatus;
+using internal::ParseNumber;
 using internal::Quoted;
 using internal::Where;
 
@@ -30,30 +33,9 @@ void SplitBlanks(std::string_view line, std::vector<Cell>* cells) {
   }
 }
 
-enum class NumberStatus { kOk, kNotANumber, kOutOfRange, kNotFinite };
-
-// Decimal number with optional sign and exponent, independent of the C locale.
-NumberStatus ParseNumber(std::string_view text, double* value) {
-  std::string_view digits = text;
-  if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-') digits.remove_prefix(1);
-  const char* first = digits.data();
-  const char* last = first + digits.size();
-  const std::from_chars_result r = std::from_chars(first, last, *value);
-  if (text.empty() || r.ec == std::errc::invalid_argument || r.ptr != last) {
-    return NumberStatus::kNotANumber;
-  }
-  if (r.ec == std::errc::result_out_of_range) return NumberStatus::kOutOfRange;
-  if (!std::isfinite(*value)) return NumberStatus::kNotFinite;
-  return NumberStatus::kOk;
-}
-
 bool LooksNumeric(std::string_view text) {
   double v = 0.0;
   return ParseNumber(text, &v) != NumberStatus::kNotANumber;
-}
-
-std::string ColumnLabel(const std::vector<std::string>& columns, size_t c) {
-  return "column " + std::to_string(c + 1) + " " + Quoted(columns[c]);
 }
 
 // Why a name cannot be written to a header and read back as the same name, or "".
@@ -108,14 +90,8 @@ Table ParseTable(const std::string& text, const std::string& source,
   bool csv = false;
   size_t line_no = 0;
   size_t last_content_line = 0;
-  while (!rest.empty()) {
-    const size_t nl = rest.find('\n');
-    std::string_view line = rest.substr(0, nl);
-    rest.remove_prefix(nl == std::string_view::npos ? rest.size() : nl + 1);
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string_view::npos || line[first] == '#') continue;  // blank or comment
+  std::string_view line;
+  while (internal::NextContentLine(&rest, &line_no, &line)) {
     last_content_line = line_no;
 
     if (first_content) {
