@@ -1,0 +1,244 @@
+// A dedicated observer x^_ij (paper sections V-VI) in firmware form: the recurrent first-order
+// Sugeno model that estimates the level of tank i (cm) from sensor j, the residual source of
+// Eq. (17) (f_11 = |x^_13 - x^_12| ...) and, copied and fed another u1, of the multiple-model
+// observers of Eq. (20).
+//
+// Every sample k the observer forms its regressors x_i[k] = s_i[k - lag_i] from a history of the
+// measured signals h1, h2, h3 (cm) and u1, u2 (%), where the "self" signal is its own estimate
+// (lag >= 1), and runs the one forward pass of runtime/sugeno.h (eqs. (10)-(15)):
+//   x^[k] = clamp(F(x[k]), band_min, band_max)          (cm)
+// This is the free run of the host reference anfis::EvaluateObserver (core/observer_eval.h): Push
+// the first L = max lag samples with a sensor reading as the estimate, then Step. The host stops
+// at a divergence; the firmware cannot, so it clamps to the band (kSaturated) instead.
+//
+// History: a ring of the last kMaxLag + 1 samples (5 signals and the estimate each). The first
+// Push or Step after Bind/Reset fills the whole ring with its sample (a steady-state start), so a
+// lag reaching before the first sample reads the first sample. On a first Step, self inputs read
+// estimate() = 0 clamped to the band (start with Push when a reading is at hand).
+// Non-finite signals are stored as they come: every Step whose regressors read one (the forward
+// pass fails) holds the last estimate (kHeld), until the sample leaves the regressor window.
+// Every estimate stored or returned is finite and, once a sample is in, inside the band.
+//
+// Memory: the table and every array it points at belong to the caller (constexpr tables in
+// generated code) and must outlive the binding. The observer itself is plain arrays and one
+// pointer, trivially copyable. Step uses a stack workspace of ObserverWorkspaceSize scalars. No
+// heap, no exceptions, no virtuals; loops are bounded by the capacity. Instantiated for float and
+// double.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "anfis/runtime/scalar_math.h"
+#include "anfis/runtime/sugeno.h"
+
+namespace anfis::runtime {
+
+enum class ObserverSignal : unsigned char {
+  kH1 = 0,
+  kH2 = 1,
+  kH3 = 2,
+  kU1 = 3,
+  kU2 = 4,
+  kSelf = 5
+};
+
+// Measured signals per sample, indexed by ObserverSignal: h1, h2, h3 (cm), u1, u2 (%).
+constexpr std::size_t kNumObserverSignals = 5;
+
+struct ObserverRegressorRef {
+  ObserverSignal signal;
+  std::uint32_t lag;  // samples; >= 1 for kSelf
+};
+
+// Constant data of one observer: generated code writes these as constexpr tables.
+template <typename T>
+struct ObserverTable {
+  SugenoView<T> model;                     // the trained ANFIS (sugeno.h)
+  const ObserverRegressorRef* regressors;  // [model.num_inputs], in model input order
+  T band_min;                              // plausible estimate band, cm (e.g. -10 and 70)
+  T band_max;
+};
+
+// Compile-time storage bounds shared by every observer of one FDI build.
+template <std::size_t MaxInputs, std::size_t MaxMfs, std::size_t MaxRules, std::size_t MaxLag>
+struct ObserverCapacity {
+  static constexpr std::size_t kMaxInputs = MaxInputs;
+  static constexpr std::size_t kMaxMfs = MaxMfs;
+  static constexpr std::size_t kMaxRules = MaxRules;
+  static constexpr std::size_t kMaxLag = MaxLag;
+};
+
+enum class ObserverStatus : unsigned char {
+  kOk = 0,
+  kSaturated = 1,  // F(x) left the band: the estimate is clamped to it
+  kHeld = 2,       // the forward pass failed (e.g. a non-finite regressor): last estimate held
+  kUnbound = 3,    // no valid table: nothing evaluated, nothing written
+};
+
+// Scalars of T the forward pass of any table fitting Capacity needs (sugeno.h's workspace).
+template <typename T, typename Capacity>
+constexpr std::size_t ObserverWorkspaceSize() {
+  return SugenoWorkspaceSize(Capacity::kMaxInputs, Capacity::kMaxMfs, Capacity::kMaxRules);
+}
+
+// True when `table` can run in a DedicatedObserver<T, Capacity>: non-null pointers, sizes within
+// the capacity, ValidateSugenoView ok, every lag <= kMaxLag, self lags >= 1, known signals, and a
+// finite band with band_min < band_max. Called once, at Bind.
+template <typename T, typename Capacity>
+bool ObserverTableFits(const ObserverTable<T>& table) {
+  const SugenoView<T>& model = table.model;
+  // Sizes before anything is read, so an oversized table is never walked.
+  if (model.num_inputs == 0 || model.num_inputs > Capacity::kMaxInputs || model.num_rules == 0 ||
+      model.num_rules > Capacity::kMaxRules) {
+    return false;
+  }
+  if (CheckSugenoStructure(model) != SugenoStatus::kOk || SugenoNumMfs(model) > Capacity::kMaxMfs ||
+      ValidateSugenoView(model) != SugenoStatus::kOk) {
+    return false;
+  }
+  if (table.regressors == nullptr) return false;
+  for (std::size_t i = 0; i < model.num_inputs; ++i) {
+    const ObserverRegressorRef& ref = table.regressors[i];
+    if (ref.lag > Capacity::kMaxLag) return false;
+    if (ref.signal == ObserverSignal::kSelf) {
+      if (ref.lag < 1) return false;  // x^[k] cannot be an input of itself
+    } else if (static_cast<std::size_t>(ref.signal) >= kNumObserverSignals) {
+      return false;
+    }
+  }
+  return IsFinite(table.band_min) && IsFinite(table.band_max) && table.band_min < table.band_max;
+}
+
+template <typename T, typename Capacity>
+class DedicatedObserver {
+ public:
+  static constexpr std::size_t kHistory = Capacity::kMaxLag + 1;  // ring length, samples
+  static_assert(Capacity::kMaxInputs >= 1 && Capacity::kMaxInputs <= kMaxSugenoInputs,
+                "an observer has 1 ... kMaxSugenoInputs inputs");
+  static_assert(Capacity::kMaxMfs >= 1 && Capacity::kMaxRules >= 1, "empty capacity");
+  static_assert(Capacity::kMaxLag < SIZE_MAX / 2, "ring index arithmetic must not wrap");
+
+  DedicatedObserver() = default;  // unbound
+
+  // Binds and clears the history; false (and unbound) unless ObserverTableFits.
+  bool Bind(const ObserverTable<T>* table) {
+    static_assert(std::is_trivially_copyable<DedicatedObserver>::value,
+                  "multiple-model observers copy a running observer");
+    table_ = table != nullptr && ObserverTableFits<T, Capacity>(*table) ? table : nullptr;
+    Reset();
+    return table_ != nullptr;
+  }
+  bool bound() const { return table_ != nullptr; }
+
+  // Appends one sample without evaluating; `estimate` (cm) is taken as the observer's output at it
+  // (start-up from a sensor reading). It is clamped to the band; a non-finite one keeps the last
+  // estimate. Ignored while unbound.
+  void Push(const T signals[kNumObserverSignals], T estimate) {
+    if (table_ == nullptr) return;
+    Append(signals);
+    Store(IsFinite(estimate) ? Clamp(estimate) : Clamp(estimate_));
+  }
+
+  // One sample k: appends signals[k], evaluates F on the history, clamps to the band, stores the
+  // result as sample k's estimate and writes it to *estimate (cm). A failed forward pass holds and
+  // stores the last estimate. Unbound: returns kUnbound and changes nothing.
+  ObserverStatus Step(const T signals[kNumObserverSignals], T* estimate) {
+    if (table_ == nullptr) return ObserverStatus::kUnbound;
+    Append(signals);
+    // A placeholder: self lags are >= 1, so it is read only as the estimate "before" a first Step
+    // (the ring is then all sample 0); it is also the value held if F fails.
+    Store(Clamp(estimate_));
+
+    const SugenoView<T>& model = table_->model;
+    T x[Capacity::kMaxInputs];
+    for (std::size_t i = 0; i < model.num_inputs; ++i) {
+      const ObserverRegressorRef& ref = table_->regressors[i];
+      const std::size_t slot = (head_ + kHistory - ref.lag) % kHistory;
+      x[i] = ref.signal == ObserverSignal::kSelf
+                 ? estimates_[slot]
+                 : signals_[slot][static_cast<std::size_t>(ref.signal)];
+    }
+    T workspace[ObserverWorkspaceSize<T, Capacity>()];
+    T y = estimates_[head_];
+    ObserverStatus status = ObserverStatus::kOk;
+    if (SugenoEvaluate(model, x, workspace, &y) != SugenoStatus::kOk) {
+      y = estimates_[head_];
+      status = ObserverStatus::kHeld;
+    } else if (y < table_->band_min || y > table_->band_max) {
+      y = Clamp(y);
+      status = ObserverStatus::kSaturated;
+    }
+    Store(y);
+    *estimate = y;
+    return status;
+  }
+
+  // Replaces a measured signal of the newest sample: the FDI (fdi_system.h) completes sample k-1
+  // with the inputs the valves actually received once they are known. While only one sample
+  // exists it stands for the whole history, so every slot takes the value. Ignored while unbound,
+  // before any sample, and for kSelf (estimates are the observer's own).
+  void PatchLatest(ObserverSignal signal, T value) {
+    const auto c = static_cast<std::size_t>(signal);
+    if (table_ == nullptr || samples_ == 0 || c >= kNumObserverSignals) return;
+    if (samples_ == 1) {
+      for (std::size_t s = 0; s < kHistory; ++s) signals_[s][c] = value;
+    } else {
+      signals_[head_][c] = value;
+    }
+  }
+
+  T estimate() const { return estimate_; }  // cm; 0 before any Push/Step
+  // Samples pushed or stepped since Bind/Reset, saturating at kHistory.
+  std::size_t samples() const { return samples_; }
+
+  // Clears the history and the estimate; keeps the table.
+  void Reset() {
+    for (std::size_t s = 0; s < kHistory; ++s) {
+      for (std::size_t c = 0; c < kNumObserverSignals; ++c) signals_[s][c] = T(0);
+      estimates_[s] = T(0);
+    }
+    head_ = 0;
+    samples_ = 0;
+    estimate_ = T(0);
+  }
+
+ private:
+  T Clamp(T v) const {
+    return v < table_->band_min ? table_->band_min : (v > table_->band_max ? table_->band_max : v);
+  }
+
+  // Advances the ring to a new sample holding `signals`; the first sample fills the whole ring.
+  void Append(const T signals[kNumObserverSignals]) {
+    const bool first = samples_ == 0;
+    head_ = first ? 0 : (head_ + 1) % kHistory;
+    for (std::size_t c = 0; c < kNumObserverSignals; ++c) signals_[head_][c] = signals[c];
+    if (first) {
+      for (std::size_t s = 1; s < kHistory; ++s) {
+        for (std::size_t c = 0; c < kNumObserverSignals; ++c) signals_[s][c] = signals[c];
+      }
+    }
+    if (samples_ < kHistory) ++samples_;
+  }
+
+  // Makes `y` the estimate of the newest sample; on the first sample, of the whole ring too (the
+  // steady-state start: sample 0 stands for every sample before it).
+  void Store(T y) {
+    estimate_ = y;
+    if (samples_ == 1) {
+      for (std::size_t s = 0; s < kHistory; ++s) estimates_[s] = y;
+    } else {
+      estimates_[head_] = y;
+    }
+  }
+
+  const ObserverTable<T>* table_ = nullptr;
+  T signals_[kHistory][kNumObserverSignals] = {};  // signals_[slot][ObserverSignal]
+  T estimates_[kHistory] = {};                     // cm
+  std::size_t head_ = 0;                           // slot of the newest sample
+  std::size_t samples_ = 0;
+  T estimate_ = T(0);
+};
+
+}  // namespace anfis::runtime
