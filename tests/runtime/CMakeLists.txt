@@ -1,3 +1,5 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/control.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sugeno.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gradient.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/observer.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fdi_logic.cmake OPTIONAL)
