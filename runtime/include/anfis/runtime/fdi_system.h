@@ -1,0 +1,535 @@
+// The whole FDI of the paper (sections VI-VII) in one object with one Step() per sample: the six
+// dedicated observers, the sensor decision functions (eqs. (17)-(18)) and sensor alarms, actuator
+// fault detection (eq. (19)), three multiple-model observers (eqs. (20)-(21)) with thresholding and
+// confirmation (eqs. (22)-(23)), and the control law with its reconfiguration (eq. (24)).
+//
+// Per sample k the caller passes the measured levels h[k] (cm), the u1 and u2 signals the valves
+// received during the last sample (k-1, k] (u1 read back at the valve: 0 % when the signal is lost;
+// the observers are trained on what they see), the u1 loop current (mA) and the h3 set point (cm).
+// Step() returns every estimate, error and decision function, flag and alarm, and the commands u1,
+// u2 (%) to hold until k+1 plus the CV1 interlock request. The observers' u regressors must have
+// lag
+// >= 1 (Init() refuses a lag-0 input: the command of sample k is computed from the estimates of k).
+//
+// Multiple-model observers. The MMO of state i (an observer slot that estimates state i, chosen by
+// FdiParameters::mmo_observer) runs four copies of that observer once F_ACT is set: A with u1 = 0
+// %, B with u1 = 100 %, C with u1 frozen, U with the actual u1. When F_ACT rises the plant has
+// already been under the fault for a while, so the copies are not started from the current estimate
+// (which has followed the actual u1 all along); they are re-simulated: a twin of the observer runs
+// `mmo_rewind_samples` = W samples behind (fed from a ring of the complete past samples), and at
+// the rising edge the four copies start from the twin at k-W and replay samples k-W ... k with
+// their own u1; C freezes u1 at its value at k-W. The replay costs 4 W observer evaluations in that
+// one sample (bounded: W <= MaxRewind). Before W samples exist the twin is at sample 0 and the
+// replay is shorter.
+//
+// Reconfiguration, eq. (24): when an actuator alarm is confirmed (and reconfiguration is enabled),
+// u1 stops (0 %), the interlock isolates CV1, and h3 passes to the u2 state feedback with integral
+// action, started bumpless from the u2 command in force. A confirmed sensor alarm makes the
+// feedback take the mean of the failed state's two estimates instead of the failed measurement.
+//
+// Memory: fixed at compile time by Capacity (dedicated_observer.h) and MaxRewind; the object is
+// 21 observers plus a ring of MaxRewind + 1 samples. No heap, no exceptions, no I/O. Every output
+// is finite for every finite input (observers clamp to their band; controllers clamp to the valve
+// range).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "anfis/runtime/dedicated_observer.h"
+#include "anfis/runtime/fdi_logic.h"
+#include "anfis/runtime/scalar_math.h"
+#include "anfis/runtime/state_feedback.h"
+
+namespace anfis::runtime {
+
+// Observer slots in the paper's order; slot 2i and 2i+1 estimate state i (0-based) from the lower
+// and the higher of the two other sensors (ComputeSensorDecision's est_lo, est_hi).
+enum ObserverSlot : std::uint8_t { kX12 = 0, kX13, kX21, kX23, kX31, kX32 };
+constexpr std::size_t kNumObserverSlots = 6;
+constexpr int ObserverSlotState(std::size_t slot) { return static_cast<int>(slot / 2); }
+constexpr int ObserverSlotSensor(std::size_t slot) {
+  // x12 -> 1, x13 -> 2, x21 -> 0, x23 -> 2, x31 -> 0, x32 -> 1 (0-based sensors).
+  return slot == kX12   ? 1
+         : slot == kX13 ? 2
+         : slot == kX21 ? 0
+         : slot == kX23 ? 2
+         : slot == kX31 ? 0
+                        : 1;
+}
+
+// The four models of one MMO, eq. (20).
+enum MmoModel : std::uint8_t { kMmoA = 0, kMmoB = 1, kMmoC = 2, kMmoU = 3 };
+constexpr std::size_t kNumMmoModels = 4;
+
+// What F_ACT looks at.
+enum class DetectionFunction : std::uint8_t {
+  kPaper = 0,          // eq. (19): eta_A = eta_21 eta_22 eta_23 (cm^6)
+  kTank1Residual = 1,  // eta_11 = f_21 f_31 of eq. (18): both estimates of h1 against h1 (cm^2)
+};
+
+// Everything of the FDI configuration (models/fdi.json) but the observers.
+template <typename T>
+struct FdiParameters {
+  SensorAlarmConfig<T> sensor_alarms;  // eqs. (17)-(18) thresholds, persistence, hold-off
+  ActuatorDetectorConfig<T> actuator;  // eq. (19)
+  std::uint8_t mmo_observer[3];        // observer slots of the three MMOs (distinct)
+  bool mmo_offset_correction;          // error functions relative to the replay start
+  std::uint32_t rearm_samples;         // re-arm after this long without alarm; 0 = never
+  DetectionFunction detection;         // eq. (19) or the tank-1 residual
+  T onset_fraction;                    // MMO replay starts where detection was < this x threshold
+  MmoThresholds<T> mmo_thresholds[3];  // eq. (22), cm, per MMO
+  FuMode fu_mode;                      // eq. (20)'s f_U: the paper's or the residual
+  bool exclusive;                      // identification needs the matching model to match
+  bool live_zero_enabled;              // the u1 loop current is wired to the FDI
+  LiveZeroConfig<T> live_zero;         // 4-20 mA signal-loss check (the F_U fix)
+  ConfirmationConfig confirmation;     // eq. (23)
+  std::uint32_t mmo_rewind_samples;    // W, <= MaxRewind
+  StateFeedbackConfig<T> u1_control;   // the normal loop (Fig. 3)
+  StateFeedbackConfig<T> u2_control;   // the reconfigured loop, eq. (24)
+  T u2_held_pct;                       // CV2 command while u1 controls h3
+  bool reconfigure_on_alarm;           // eq. (24) hand-over on a confirmed actuator alarm
+  bool sensor_reconfiguration;         // feedback takes the estimate of a failed sensor
+};
+
+// What generated code instantiates: the six observer tables (slot order) and the parameters.
+template <typename T>
+struct FdiTables {
+  const ObserverTable<T>* observers[kNumObserverSlots];
+  FdiParameters<T> params;
+};
+
+template <typename T>
+struct FdiInput {
+  T h_cm[3];      // measured levels at sample k
+  T u1_seen_pct;  // u1 as the valve received it during (k-1, k]
+  T u2_seen_pct;  // u2 applied during (k-1, k]
+  T u1_loop_ma;   // u1 loop current (4-20 mA); not read unless live_zero_enabled
+  T h3_ref_cm;    // set point
+};
+
+template <typename T>
+struct FdiOutput {
+  T x_hat[kNumObserverSlots];  // x12 ... x32, cm
+  ObserverStatus observer_status[kNumObserverSlots];
+  SensorDecision<T> sensor[3];  // eqs. (17)-(18) per state
+  int failed_sensor;            // confirmed sensor alarm, 0..2, or -1
+  T eta_a;                      // eq. (19)
+  T detection;                  // what F_ACT compares: eta_A or eta_11 (DetectionFunction)
+  bool f_act;
+  bool mmo_active;                   // the MMO copies run (F_ACT has been set)
+  T mmo_estimate[3][kNumMmoModels];  // x_A, x_B, x_C, x_U per MMO (0 while inactive)
+  MmoDecision<T> mmo[3];             // eqs. (20)-(22)
+  bool loop_lost;
+  ActuatorFault candidate;  // this sample's agreed fault, eq. (23) before persistence
+  ActuatorFault alarm;      // confirmed, latched
+  bool reconfigured;
+  bool isolate_cv1;    // interlock request (pump P1 off)
+  T x_feedback_cm[3];  // levels the control law used
+  T u1_cmd_pct;
+  T u2_cmd_pct;
+};
+
+// The same output in another scalar type (host tools compare float firmware with the double
+// interpreter).
+template <typename To, typename From>
+FdiOutput<To> ConvertFdiOutput(const FdiOutput<From>& o) {
+  FdiOutput<To> r{};
+  for (std::size_t s = 0; s < kNumObserverSlots; ++s) {
+    r.x_hat[s] = static_cast<To>(o.x_hat[s]);
+    r.observer_status[s] = o.observer_status[s];
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int m = 0; m < 3; ++m) {
+      r.sensor[i].f[m] = static_cast<To>(o.sensor[i].f[m]);
+      r.sensor[i].eta[m] = static_cast<To>(o.sensor[i].eta[m]);
+      r.x_feedback_cm[m] = static_cast<To>(o.x_feedback_cm[m]);
+    }
+    for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+      r.mmo_estimate[i][m] = static_cast<To>(o.mmo_estimate[i][m]);
+      r.mmo[i].f[m] = static_cast<To>(o.mmo[i].f[m]);
+      r.mmo[i].b[m] = o.mmo[i].b[m];
+      r.mmo[i].eta[m] = o.mmo[i].eta[m];
+      r.mmo[i].identified[m] = o.mmo[i].identified[m];
+    }
+    r.mmo[i].valid = o.mmo[i].valid;
+  }
+  r.failed_sensor = o.failed_sensor;
+  r.eta_a = static_cast<To>(o.eta_a);
+  r.f_act = o.f_act;
+  r.mmo_active = o.mmo_active;
+  r.loop_lost = o.loop_lost;
+  r.candidate = o.candidate;
+  r.alarm = o.alarm;
+  r.reconfigured = o.reconfigured;
+  r.isolate_cv1 = o.isolate_cv1;
+  r.u1_cmd_pct = static_cast<To>(o.u1_cmd_pct);
+  r.u2_cmd_pct = static_cast<To>(o.u2_cmd_pct);
+  return r;
+}
+
+// Init() failures, for firmware start-up diagnostics.
+enum class FdiInitStatus : std::uint8_t {
+  kOk = 0,
+  kBadObserver,    // null, does not fit Capacity, invalid, wrong slot/state, or a u lag of 0
+  kBadParameters,  // thresholds, MMO slots, rewind, controllers or levels invalid
+};
+
+template <typename T, typename Capacity, std::size_t MaxRewind>
+class FdiSystem {
+ public:
+  using Observer = DedicatedObserver<T, Capacity>;
+
+  // Binds the tables (which must outlive the object), starts every observer from the measured
+  // levels (steady-state history) and the u1 loop bumpless at u1_pct.
+  FdiInitStatus Init(const FdiTables<T>& tables, const T h_cm[3], T u1_pct, T u2_pct) {
+    initialised_ = false;
+    mmo_active_ = false;
+    reconfigured_ = false;
+    samples_ = 0;
+    f_act_samples_ = 0;
+    since_low_ = 0;
+    since_loop_ok_ = 0;
+    ring_head_ = 0;
+    ring_count_ = 0;
+    for (std::size_t s = 0; s < kNumObserverSlots; ++s) {
+      if (!ObserverFitsSlot(tables.observers[s], s) || !observers_[s].Bind(tables.observers[s])) {
+        return FdiInitStatus::kBadObserver;
+      }
+    }
+    if (!ParametersValid(tables.params) || !LevelsFinite(h_cm) || !IsFinite(u1_pct) ||
+        !IsFinite(u2_pct)) {
+      return FdiInitStatus::kBadParameters;
+    }
+    params_ = tables.params;
+    actuator_ = ActuatorDetector<T>(params_.actuator);
+    sensor_alarms_ = SensorAlarms<T>(params_.sensor_alarms);
+    live_zero_ = LiveZeroMonitor<T>(params_.live_zero);
+    confirmation_ = FaultConfirmation<T>(params_.confirmation);
+    u1_loop_ = StateFeedbackController<T>(params_.u1_control);
+    u2_loop_ = StateFeedbackController<T>(params_.u2_control);
+    u1_loop_.Reset(u1_pct, h_cm);
+    u1_cmd_ = u1_loop_.last_command();
+    u2_cmd_ = u2_pct;
+
+    T sample[kNumObserverSignals];
+    MakeSample(h_cm, u1_pct, u2_pct, sample);
+    for (std::size_t s = 0; s < kNumObserverSlots; ++s) {
+      observers_[s].Push(sample, h_cm[ObserverSlotState(s)]);
+    }
+    for (int i = 0; i < 3; ++i) twins_[i] = observers_[params_.mmo_observer[i]];
+    StoreRing(sample);
+    initialised_ = true;
+    return FdiInitStatus::kOk;
+  }
+
+  bool initialised() const { return initialised_; }
+  const FdiParameters<T>& params() const { return params_; }
+
+  // One sample (see the top of the file). Before a successful Init() it returns all zeros and
+  // commands 0 %.
+  FdiOutput<T> Step(const FdiInput<T>& in) {
+    FdiOutput<T> out{};
+    out.failed_sensor = -1;
+    if (!initialised_) return out;
+    if (samples_ < kSampleCountLimit) ++samples_;
+
+    // Complete sample k-1 with the inputs the valves actually received, then add sample k.
+    const T u1_seen = IsFinite(in.u1_seen_pct) ? in.u1_seen_pct : u1_cmd_;
+    const T u2_seen = IsFinite(in.u2_seen_pct) ? in.u2_seen_pct : u2_cmd_;
+    for (auto& o : observers_) PatchInputs(&o, u1_seen, u2_seen);
+    if (mmo_active_) {
+      for (int i = 0; i < 3; ++i) {
+        for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+          PatchInputs(&mmo_[i][m], MmoInput(i, m, u1_seen), u2_seen);
+        }
+      }
+    }
+    PatchRing(u1_seen, u2_seen);
+    T sample[kNumObserverSignals];
+    MakeSample(in.h_cm, u1_cmd_, u2_cmd_, sample);  // u slots provisional until the next sample
+    StoreRing(sample);
+    AdvanceTwins();
+
+    // Dedicated observers and the sensor decision functions, eqs. (17)-(18).
+    for (std::size_t s = 0; s < kNumObserverSlots; ++s) {
+      out.observer_status[s] = observers_[s].Step(sample, &out.x_hat[s]);
+    }
+    for (int i = 0; i < 3; ++i) {
+      out.sensor[i] = ComputeSensorDecision(in.h_cm[i], out.x_hat[2 * i], out.x_hat[2 * i + 1]);
+    }
+    sensor_alarms_.Step(out.sensor);
+    out.failed_sensor = sensor_alarms_.failed_sensor();
+    bool eq19 = false;
+    T detection;
+    if (params_.detection == DetectionFunction::kTank1Residual) {
+      using fdi_internal::SaturatingProduct;
+      out.eta_a = SaturatingProduct(SaturatingProduct(out.sensor[0].eta[1], out.sensor[1].eta[1]),
+                                    out.sensor[2].eta[1]);  // eq. (19), reported
+      detection = out.sensor[0].eta[0];
+      eq19 = actuator_.StepValue(detection);
+    } else {
+      eq19 = actuator_.Step(out.sensor, &out.eta_a);  // eq. (19)
+      detection = out.eta_a;
+    }
+    out.detection = detection;
+    out.loop_lost = params_.live_zero_enabled && live_zero_.Step(in.u1_loop_ma);
+    // Samples since the detection function and the loop were last quiet: the fault's onset.
+    const bool low = detection < params_.onset_fraction * params_.actuator.eta_a_threshold;
+    since_low_ = low ? 0 : (since_low_ < kSampleCountLimit ? since_low_ + 1 : since_low_);
+    const bool loop_ok =
+        !(params_.live_zero_enabled && !(in.u1_loop_ma >= params_.live_zero.live_zero_ma));
+    since_loop_ok_ =
+        loop_ok ? 0 : (since_loop_ok_ < kSampleCountLimit ? since_loop_ok_ + 1 : since_loop_ok_);
+    out.f_act = eq19 || out.loop_lost;
+    if (out.f_act && confirmation_.alarm() == ActuatorFault::kNone && params_.rearm_samples > 0) {
+      if (f_act_samples_ < kSampleCountLimit) ++f_act_samples_;
+      const bool quiet = !(detection > params_.actuator.eta_a_threshold) && !out.loop_lost;
+      if (f_act_samples_ > params_.rearm_samples && quiet) {
+        Rearm();
+        out.f_act = false;
+      }
+    }
+
+    // Multiple-model observers, eqs. (20)-(22), from the first sample with F_ACT on.
+    if (out.f_act && !mmo_active_) {
+      StartMmo(sample, in.h_cm, out.loop_lost);
+    } else if (mmo_active_) {
+      StepMmo(sample);
+    }
+    out.mmo_active = mmo_active_;
+    if (mmo_active_) {
+      for (int i = 0; i < 3; ++i) {
+        for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+          out.mmo_estimate[i][m] = mmo_[i][m].estimate();
+        }
+        const T* e = out.mmo_estimate[i];
+        const int state = ObserverSlotState(params_.mmo_observer[i]);
+        // With offset correction x - x_X - offset is compared, i.e. x with x_X + offset.
+        const T off = params_.mmo_offset_correction ? mmo_offset_[i] : T(0);
+        out.mmo[i] = ComputeMmoDecision(in.h_cm[state], e[kMmoA] + off, e[kMmoB] + off,
+                                        e[kMmoC] + off, e[kMmoU] + off, params_.mmo_thresholds[i],
+                                        params_.fu_mode, params_.exclusive);
+      }
+    }
+    out.alarm = confirmation_.Step(out.mmo, mmo_active_ && out.f_act, out.loop_lost);  // eq. (23)
+    out.candidate = confirmation_.candidate();
+
+    // Control law: the measured levels, a failed sensor's state from its two estimates.
+    for (int i = 0; i < 3; ++i) out.x_feedback_cm[i] = in.h_cm[i];
+    if (params_.sensor_reconfiguration && out.failed_sensor >= 0) {
+      const int f = out.failed_sensor;
+      out.x_feedback_cm[f] = T(0.5) * (out.x_hat[2 * f] + out.x_hat[2 * f + 1]);
+    }
+    if (!reconfigured_ && params_.reconfigure_on_alarm && out.alarm != ActuatorFault::kNone) {
+      reconfigured_ = true;  // eq. (24): bumpless hand-over to u2
+      u2_loop_.Reset(u2_cmd_, out.x_feedback_cm);
+    }
+    if (reconfigured_) {
+      u1_cmd_ = T(0);
+      u2_cmd_ = u2_loop_.Step(out.x_feedback_cm, in.h3_ref_cm);
+    } else {
+      u1_cmd_ = u1_loop_.Step(out.x_feedback_cm, in.h3_ref_cm);
+      u2_cmd_ = params_.u2_held_pct;
+    }
+    out.reconfigured = reconfigured_;
+    out.isolate_cv1 = reconfigured_;
+    out.u1_cmd_pct = u1_cmd_;
+    out.u2_cmd_pct = u2_cmd_;
+    return out;
+  }
+
+ private:
+  static bool LevelsFinite(const T h[3]) {
+    return IsFinite(h[0]) && IsFinite(h[1]) && IsFinite(h[2]);
+  }
+
+  static void MakeSample(const T h[3], T u1, T u2, T sample[kNumObserverSignals]) {
+    sample[static_cast<std::size_t>(ObserverSignal::kH1)] = h[0];
+    sample[static_cast<std::size_t>(ObserverSignal::kH2)] = h[1];
+    sample[static_cast<std::size_t>(ObserverSignal::kH3)] = h[2];
+    sample[static_cast<std::size_t>(ObserverSignal::kU1)] = u1;
+    sample[static_cast<std::size_t>(ObserverSignal::kU2)] = u2;
+  }
+
+  // The observer in `slot` must estimate the slot's state from the slot's sensor only (plus u and
+  // itself), and read u1/u2 with a lag of at least one sample.
+  static bool ObserverFitsSlot(const ObserverTable<T>* table, std::size_t slot) {
+    if (table == nullptr || table->regressors == nullptr) return false;
+    const int sensor = ObserverSlotSensor(slot);
+    for (std::size_t r = 0; r < table->model.num_inputs; ++r) {
+      const ObserverRegressorRef& ref = table->regressors[r];
+      const auto signal = static_cast<std::size_t>(ref.signal);
+      if (ref.signal == ObserverSignal::kSelf) continue;
+      if (ref.signal == ObserverSignal::kU1 || ref.signal == ObserverSignal::kU2) {
+        if (ref.lag < 1) return false;
+        continue;
+      }
+      if (static_cast<int>(signal) != sensor) return false;
+    }
+    return true;
+  }
+
+  bool ParametersValid(const FdiParameters<T>& p) const {
+    for (int i = 0; i < 3; ++i) {
+      if (p.mmo_observer[i] >= kNumObserverSlots) return false;
+      for (int j = 0; j < i; ++j) {
+        if (p.mmo_observer[j] == p.mmo_observer[i]) return false;
+      }
+      const MmoThresholds<T>& g = p.mmo_thresholds[i];
+      if (!(g.gamma_a > T(0)) || !(g.gamma_b > T(0)) || !(g.gamma_c > T(0)) ||
+          !(g.gamma_u > T(0)) || !IsFinite(g.gamma_a) || !IsFinite(g.gamma_b) ||
+          !IsFinite(g.gamma_c) || !IsFinite(g.gamma_u)) {
+        return false;
+      }
+    }
+    if (!IsFinite(p.actuator.eta_a_threshold) || !(p.actuator.eta_a_threshold > T(0))) return false;
+    for (const auto& row : p.sensor_alarms.threshold) {
+      for (T v : row) {
+        if (!IsFinite(v) || !(v > T(0))) return false;
+      }
+    }
+    if (p.mmo_rewind_samples > MaxRewind) return false;
+    if (!p.u1_control.IsValid() || !p.u2_control.IsValid()) return false;
+    if (!IsFinite(p.u2_held_pct)) return false;
+    if (p.live_zero_enabled && !IsFinite(p.live_zero.live_zero_ma)) return false;
+    return true;
+  }
+
+  // u1 of MMO model m: A 0 %, B 100 %, C frozen, U the actual signal.
+  T MmoInput(int i, std::size_t m, T u1_actual) const {
+    switch (m) {
+      case kMmoA:
+        return T(0);
+      case kMmoB:
+        return T(100);
+      case kMmoC:
+        return frozen_u1_[i];
+      default:
+        return u1_actual;
+    }
+  }
+
+  static void PatchInputs(Observer* o, T u1, T u2) {
+    o->PatchLatest(ObserverSignal::kU1, u1);
+    o->PatchLatest(ObserverSignal::kU2, u2);
+  }
+
+  // Ring of the last MaxRewind + 1 samples; ring_count_ saturates at MaxRewind + 1.
+  static constexpr std::size_t kRing = MaxRewind + 1;
+  void StoreRing(const T sample[kNumObserverSignals]) {
+    ring_head_ = (ring_head_ + 1) % kRing;
+    for (std::size_t j = 0; j < kNumObserverSignals; ++j) ring_[ring_head_][j] = sample[j];
+    if (ring_count_ < kRing) ++ring_count_;
+  }
+  void PatchRing(T u1, T u2) {
+    ring_[ring_head_][static_cast<std::size_t>(ObserverSignal::kU1)] = u1;
+    ring_[ring_head_][static_cast<std::size_t>(ObserverSignal::kU2)] = u2;
+  }
+  // The sample `back` samples before the newest (0 = newest); requires back < ring_count_.
+  const T* RingAt(std::size_t back) const { return ring_[(ring_head_ + kRing - back) % kRing]; }
+
+  // Twins lag W samples behind: after sample k they have consumed sample k - W (when it exists).
+  // Sample k - W is complete (its u slots patched) as soon as k - W < k, i.e. for W >= 1.
+  void AdvanceTwins() {
+    const std::size_t w = params_.mmo_rewind_samples;
+    if (w == 0 || samples_ <= w) return;  // the twin stays at sample 0 while k - W <= 0
+    T estimate;
+    for (int i = 0; i < 3; ++i) twins_[i].Step(RingAt(w), &estimate);
+  }
+
+  // Stops the MMOs and re-arms the detection (no start-up hold-off this time).
+  void Rearm() {
+    ActuatorDetectorConfig<T> c = params_.actuator;
+    c.hold_off = 0;
+    actuator_ = ActuatorDetector<T>(c);
+    confirmation_ = FaultConfirmation<T>(params_.confirmation);
+    mmo_active_ = false;
+    f_act_samples_ = 0;
+  }
+
+  void StartMmo(const T sample[kNumObserverSignals], const T h_cm[3], bool loop_lost_at_start) {
+    mmo_active_ = true;
+    f_act_samples_ = 0;
+    const std::size_t w = params_.mmo_rewind_samples;
+    T estimate;
+    for (int i = 0; i < 3; ++i) {
+      if (w == 0) {
+        // No rewind: the copies start from the dedicated observer at k.
+        const Observer& o = observers_[params_.mmo_observer[i]];
+        frozen_u1_[i] = sample[static_cast<std::size_t>(ObserverSignal::kU1)];
+        mmo_offset_[i] = h_cm[ObserverSlotState(params_.mmo_observer[i])] - o.estimate();
+        for (std::size_t m = 0; m < kNumMmoModels; ++m) mmo_[i][m] = o;
+        continue;
+      }
+      // Replay from the estimated onset: back to the last quiet sample (of the loop current when
+      // the loop is lost, of the detection function otherwise), at most W and at most k samples.
+      const std::uint32_t onset = (loop_lost_at_start ? since_loop_ok_ : since_low_) + 1u;
+      std::size_t back0 = samples_ <= w ? samples_ : w;
+      if (onset < back0) back0 = onset;
+      // Bring a copy of the twin (at k - W) forward with the actual inputs to k - back0.
+      Observer start_state = twins_[i];
+      for (std::size_t back = (samples_ <= w ? samples_ : w); back-- > back0;) {
+        start_state.Step(RingAt(back), &estimate);
+      }
+      const T* start = RingAt(back0);
+      frozen_u1_[i] = start[static_cast<std::size_t>(ObserverSignal::kU1)];
+      mmo_offset_[i] = start[ObserverSlotState(params_.mmo_observer[i])] - start_state.estimate();
+      for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+        mmo_[i][m] = start_state;
+        PatchInputs(&mmo_[i][m], MmoInput(i, m, frozen_u1_[i]),
+                    RingAt(back0)[static_cast<std::size_t>(ObserverSignal::kU2)]);
+        for (std::size_t back = back0; back-- > 0;) {
+          T s[kNumObserverSignals];
+          const T* src = RingAt(back);
+          for (std::size_t j = 0; j < kNumObserverSignals; ++j) s[j] = src[j];
+          const std::size_t u1 = static_cast<std::size_t>(ObserverSignal::kU1);
+          s[u1] = MmoInput(i, m, s[u1]);
+          mmo_[i][m].Step(s, &estimate);
+        }
+      }
+    }
+  }
+
+  void StepMmo(const T sample[kNumObserverSignals]) {
+    T estimate;
+    for (int i = 0; i < 3; ++i) {
+      for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+        T s[kNumObserverSignals];
+        for (std::size_t j = 0; j < kNumObserverSignals; ++j) s[j] = sample[j];
+        const std::size_t u1 = static_cast<std::size_t>(ObserverSignal::kU1);
+        s[u1] = MmoInput(i, m, s[u1]);
+        mmo_[i][m].Step(s, &estimate);
+      }
+    }
+  }
+
+  FdiParameters<T> params_{};
+  bool initialised_ = false;
+  bool mmo_active_ = false;
+  bool reconfigured_ = false;
+  // Samples stepped since Init, saturating: only compared with W <= MaxRewind.
+  static constexpr std::uint32_t kSampleCountLimit = 0xffffffffu;
+  std::uint32_t samples_ = 0;
+  Observer observers_[kNumObserverSlots];
+  Observer twins_[3];
+  Observer mmo_[3][kNumMmoModels];
+  T frozen_u1_[3] = {T(0), T(0), T(0)};
+  T mmo_offset_[3] = {T(0), T(0), T(0)};  // x - x_hat at the replay start, cm
+  std::uint32_t f_act_samples_ = 0;       // samples with F_ACT on and no alarm, saturating
+  std::uint32_t since_low_ = 0;           // samples since the detection function was quiet
+  std::uint32_t since_loop_ok_ = 0;       // samples since the u1 loop current was alive
+  T ring_[kRing][kNumObserverSignals] = {};
+  std::size_t ring_head_ = 0;
+  std::size_t ring_count_ = 0;
+  ActuatorDetector<T> actuator_{};
+  SensorAlarms<T> sensor_alarms_{};
+  LiveZeroMonitor<T> live_zero_{};
+  FaultConfirmation<T> confirmation_{};
+  StateFeedbackController<T> u1_loop_;
+  StateFeedbackController<T> u2_loop_;
+  T u1_cmd_ = T(0);
+  T u2_cmd_ = T(0);
+};
+
+}  // namespace anfis::runtime
