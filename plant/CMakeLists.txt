@@ -9,3 +9,4 @@ anfis_add_library(anfis_plant_model
 include(${CMAKE_CURRENT_SOURCE_DIR}/control.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/excitation.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fdi.cmake OPTIONAL)

@@ -455,10 +455,36 @@ runtime::StateFeedbackConfig<double> LoopConfig(const runtime::StateFeedbackGain
   return c;
 }
 
-// A sample time counts as reached within rounding of k * Ts.
+}  // namespace
+
 bool Reached(double t_s, double event_t_s, double ts) { return event_t_s <= t_s + 1e-9 * ts; }
 
-}  // namespace
+double SetPointAt(const ControlSpec& control, double t_s) {
+  return ScheduleAt(control.set_points, t_s).h3_cm;
+}
+
+bool ApplyPlantEvent(const ScenarioEvent& e, Simulator* sim) {
+  switch (e.type) {
+    case EventType::kValveFault:
+      sim->InjectValveFault(e.valve_fault);
+      return true;
+    case EventType::kSensorFault:
+      sim->InjectSensorFault(e.index, e.sensor_fault, e.bias_cm);
+      return true;
+    case EventType::kDrain:
+      sim->SetDrain(e.index, e.on);
+      return true;
+    case EventType::kInflow:
+      sim->SetExtraInflow(e.index, e.q_cm3_s);
+      return true;
+    case EventType::kInterlock:
+      sim->SetInterlock(e.on);
+      return true;
+    case EventType::kReconfigure:
+      return false;
+  }
+  return false;
+}
 
 Log RunScenario(const Scenario& s, ScenarioSummary* summary_out) {
   std::string why;
@@ -532,34 +558,17 @@ Log RunScenario(const Scenario& s, ScenarioSummary* summary_out) {
     const double r = ScheduleAt(c.set_points, t).h3_cm;
     while (next_event < s.events.size() && Reached(t, s.events[next_event].t_s, ts)) {
       const ScenarioEvent& e = s.events[next_event++];
-      switch (e.type) {
-        case EventType::kValveFault:
-          sim.InjectValveFault(e.valve_fault);
-          sum.cv1_fault = e.valve_fault;
-          sum.cv1_fault_at_s = t;
-          break;
-        case EventType::kSensorFault:
-          sim.InjectSensorFault(e.index, e.sensor_fault, e.bias_cm);
-          break;
-        case EventType::kDrain:
-          sim.SetDrain(e.index, e.on);
-          break;
-        case EventType::kInflow:
-          sim.SetExtraInflow(e.index, e.q_cm3_s);
-          break;
-        case EventType::kInterlock:
-          sim.SetInterlock(e.on);
-          break;
-        case EventType::kReconfigure:
-          if (reconfigured) break;
-          reconfigured = true;
-          sim.SetInterlock(true);
-          sum.reconfigured_at_s = t;
-          sum.u2_gains = gains_for(c.u2_gains, false, r);
-          u2_loop = runtime::StateFeedbackController<double>(LoopConfig(sum.u2_gains, s));
-          u2_loop.Reset(u2_cmd, y.data());
-          break;
+      if (e.type == EventType::kValveFault) {
+        sum.cv1_fault = e.valve_fault;
+        sum.cv1_fault_at_s = t;
       }
+      if (ApplyPlantEvent(e, &sim) || reconfigured) continue;
+      reconfigured = true;  // kReconfigure
+      sim.SetInterlock(true);
+      sum.reconfigured_at_s = t;
+      sum.u2_gains = gains_for(c.u2_gains, false, r);
+      u2_loop = runtime::StateFeedbackController<double>(LoopConfig(sum.u2_gains, s));
+      u2_loop.Reset(u2_cmd, y.data());
     }
 
     double u1 = 0, u2 = 0;

@@ -173,6 +173,15 @@ struct ScenarioSummary {
 // loop, 1 = reconfigured u2 loop, 2 = open loop), spill_cm3 (cumulative).
 const std::vector<std::string>& ScenarioTraceColumns();
 
+// Pieces of the run for other loops (the FDI validation, fdi_loop.h):
+// an event at event_t_s acts at the first sample t_s it is reached at (within rounding of k Ts);
+bool Reached(double t_s, double event_t_s, double ts);
+// the h3 set point in force at t_s;
+double SetPointAt(const ControlSpec& control, double t_s);
+// applies a plant event (fault, drain, inflow, interlock) to the simulator and returns true, or
+// returns false for kReconfigure, which is the control law's business.
+bool ApplyPlantEvent(const ScenarioEvent& event, Simulator* sim);
+
 // Runs the scenario; throws Error when it is invalid or its operating point does not exist.
 Log RunScenario(const Scenario& scenario, ScenarioSummary* summary = nullptr);
 

@@ -1,0 +1,263 @@
+#include "anfis/plant/fdi_validation.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "anfis/core/error.h"
+#include "anfis/core/json_cursor.h"
+
+namespace anfis::plant {
+
+namespace {
+
+using runtime::ActuatorFault;
+
+ActuatorFault ParseAlarm(const JsonCursor& c) {
+  const std::string name = c.Choice({"none", "stuck_at_minimum", "stuck_at_maximum",
+                                     "stuck_at_last_position", "controller_failure"});
+  for (ActuatorFault f :
+       {ActuatorFault::kNone, ActuatorFault::kStuckAtMinimum, ActuatorFault::kStuckAtMaximum,
+        ActuatorFault::kStuckAtLastPosition, ActuatorFault::kControllerFailure}) {
+    if (name == ActuatorFaultName(f)) return f;
+  }
+  return ActuatorFault::kNone;
+}
+
+std::string Fixed(double v, int digits) {
+  if (v < 0) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+double Delay(const FdiRunSummary& s, double t) {
+  return t >= 0 && s.fault_at_s >= 0 ? t - s.fault_at_s : -1;
+}
+
+std::vector<std::string> CheckRun(const ValidationRun& run, const FdiRunSummary& with) {
+  std::vector<std::string> f;
+  if (with.alarm != run.expect) {
+    f.push_back(std::string("alarm ") + ActuatorFaultName(with.alarm) + ", expected " +
+                ActuatorFaultName(run.expect));
+  }
+  if (with.false_alarms > 0) f.push_back(std::to_string(with.false_alarms) + " false alarm(s)");
+  if (run.max_alarm_delay_s >= 0 && run.expect != ActuatorFault::kNone && with.alarm_s >= 0 &&
+      Delay(with, with.alarm_s) > run.max_alarm_delay_s + 1e-9) {
+    f.push_back("alarm " + Fixed(Delay(with, with.alarm_s), 0) + " s after the fault, limit " +
+                Fixed(run.max_alarm_delay_s, 0) + " s");
+  }
+  if (with.overflowed)
+    f.push_back("overflow (" + Fixed(with.total_spill_cm3, 1) + " cm^3 spilled)");
+  if (run.max_settle_after_reconfiguration_s >= 0 && with.reconfigured_s >= 0) {
+    if (with.settled_s < 0) {
+      f.push_back("h3 not within tolerance of its set point at the end");
+    } else if (with.settled_s - with.reconfigured_s > run.max_settle_after_reconfiguration_s) {
+      f.push_back("h3 settled " + Fixed(with.settled_s - with.reconfigured_s, 0) +
+                  " s after reconfiguration, limit " +
+                  Fixed(run.max_settle_after_reconfiguration_s, 0) + " s");
+    }
+  }
+  return f;
+}
+
+}  // namespace
+
+ValidationSpec LoadValidationSpec(const std::string& path) {
+  const JsonCursor root = JsonCursor::ParseFile(path);
+  root.RequireObject();
+  root.RejectUnknownKeys({"schema", "description", "models", "fdi", "iae_window_s",
+                          "settle_tolerance_cm", "runs", "false_alarm_campaign"});
+  const std::string schema = root["schema"].String();
+  if (schema != kValidationSpecSchema) {
+    root["schema"].Fail("expected \"" + std::string(kValidationSpecSchema) + "\", found \"" +
+                        schema + "\"");
+  }
+  ValidationSpec spec;
+  spec.source = path;
+  spec.description = root.StringOr("description", "");
+  spec.models_dir = root.StringOr("models", spec.models_dir);
+  spec.fdi_path = root.StringOr("fdi", spec.fdi_path);
+  if (root.Has("iae_window_s"))
+    spec.run_options.iae_window_s = root["iae_window_s"].PositiveNumber();
+  if (root.Has("settle_tolerance_cm")) {
+    spec.run_options.settle_tolerance_cm = root["settle_tolerance_cm"].PositiveNumber();
+  }
+  const JsonCursor runs = root["runs"];
+  if (runs.Size() == 0) runs.Fail("needs at least one run");
+  for (size_t i = 0; i < runs.Size(); ++i) {
+    const JsonCursor r = runs[i];
+    r.RequireObject();
+    r.RejectUnknownKeys({"scenario", "expect", "max_alarm_delay_s", "paper_alarm_delay_s",
+                         "max_settle_after_reconfiguration_s"});
+    ValidationRun run;
+    run.scenario_path = r["scenario"].String();
+    try {
+      run.scenario = LoadScenario(run.scenario_path);
+    } catch (const Error& e) {
+      throw Error(r["scenario"].where() + ": " + e.where(), e.what_only());
+    }
+    if (run.scenario.control.mode != ControlMode::kClosedLoop) {
+      r["scenario"].Fail("\"" + run.scenario_path + "\" is not a closed-loop scenario");
+    }
+    run.expect = ParseAlarm(r["expect"]);
+    if (r.Has("max_alarm_delay_s"))
+      run.max_alarm_delay_s = r["max_alarm_delay_s"].NonNegativeNumber();
+    if (r.Has("paper_alarm_delay_s")) {
+      run.paper_alarm_delay_s = r["paper_alarm_delay_s"].NonNegativeNumber();
+    }
+    if (r.Has("max_settle_after_reconfiguration_s")) {
+      run.max_settle_after_reconfiguration_s =
+          r["max_settle_after_reconfiguration_s"].NonNegativeNumber();
+    }
+    spec.runs.push_back(std::move(run));
+  }
+  if (root.Has("false_alarm_campaign")) {
+    const JsonCursor c = root["false_alarm_campaign"];
+    c.RequireObject();
+    c.RejectUnknownKeys({"scenario", "min_hours"});
+    spec.campaign_path = c["scenario"].String();
+    try {
+      spec.campaign = LoadScenario(spec.campaign_path);
+    } catch (const Error& e) {
+      throw Error(c["scenario"].where() + ": " + e.where(), e.what_only());
+    }
+    spec.campaign_min_hours = c.NumberOr("min_hours", spec.campaign_min_hours);
+    if (spec.campaign.duration_s / 3600.0 < spec.campaign_min_hours) {
+      c["scenario"].Fail("the campaign lasts " + Fixed(spec.campaign.duration_s / 3600.0, 2) +
+                         " h, min_hours is " + Fixed(spec.campaign_min_hours, 2));
+    }
+  }
+  return spec;
+}
+
+ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory& factory,
+                                void (*progress)(const std::string& line)) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ValidationSummary sum;
+  for (const ValidationRun& run : spec.runs) {
+    ValidationRunResult r;
+    r.run = &run;
+    auto with = factory.Make(true);
+    r.with_reconfiguration = RunFdiScenario(run.scenario, with.get(), spec.run_options, &r.trace);
+    auto without = factory.Make(false);
+    FdiRunOptions quiet = spec.run_options;
+    quiet.keep_trace = false;
+    r.without_reconfiguration = RunFdiScenario(run.scenario, without.get(), quiet, nullptr);
+    r.failures = CheckRun(run, r.with_reconfiguration);
+    sum.failures += static_cast<int>(r.failures.size());
+    if (progress != nullptr) {
+      progress(run.scenario.name + ": " + (r.failures.empty() ? "pass" : "FAIL: " + r.failures[0]));
+    }
+    sum.runs.push_back(std::move(r));
+  }
+  if (!spec.campaign_path.empty()) {
+    sum.campaign_run = true;
+    auto fdi = factory.Make(true);
+    FdiRunOptions quiet = spec.run_options;
+    quiet.keep_trace = false;
+    sum.campaign = RunFdiScenario(spec.campaign, fdi.get(), quiet, nullptr);
+    sum.campaign_hours = spec.campaign.duration_s / 3600.0;
+    if (sum.campaign.alarm != ActuatorFault::kNone) {
+      sum.campaign_failures.push_back(std::string("alarm ") +
+                                      ActuatorFaultName(sum.campaign.alarm) + " at " +
+                                      Fixed(sum.campaign.alarm_s, 0) + " s");
+    }
+    if (sum.campaign.sensor_alarm >= 0) {
+      sum.campaign_failures.push_back("sensor alarm on L" +
+                                      std::to_string(sum.campaign.sensor_alarm + 1) + " at " +
+                                      Fixed(sum.campaign.sensor_alarm_s, 0) + " s");
+    }
+    if (sum.campaign.overflowed) sum.campaign_failures.push_back("overflow");
+    sum.failures += static_cast<int>(sum.campaign_failures.size());
+    if (progress != nullptr) {
+      progress(spec.campaign.name + " (" + Fixed(sum.campaign_hours, 1) + " h fault-free): " +
+               (sum.campaign_failures.empty() ? "pass" : "FAIL: " + sum.campaign_failures[0]));
+    }
+  }
+  sum.passed = sum.failures == 0;
+  sum.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+std::string ValidationSummary::Table() const {
+  std::string t =
+      "| scenario | fault at [s] | F_ACT [s] | alarm | alarm [s] | delay [s] | paper delay [s] | "
+      "reconfigured [s] | settled [s] | IAE h3 with / without reconf. [cm.s] | peak h1/h2/h3 [cm] "
+      "| "
+      "overflow | result |\n"
+      "| --- | --: | --: | --- | --: | --: | --: | --: | --: | --: | --: | --- | --- |\n";
+  for (const ValidationRunResult& r : runs) {
+    const FdiRunSummary& w = r.with_reconfiguration;
+    const FdiRunSummary& wo = r.without_reconfiguration;
+    t += "| " + w.name + " | " + Fixed(w.fault_at_s, 0) + " | " + Fixed(w.detection_s, 0) + " | " +
+         ActuatorFaultName(w.alarm) +
+         (w.alarm == r.run->expect
+              ? ""
+              : " (expected " + std::string(ActuatorFaultName(r.run->expect)) + ")") +
+         " | " + Fixed(w.alarm_s, 0) + " | " + Fixed(Delay(w, w.alarm_s), 0) + " | " +
+         Fixed(r.run->paper_alarm_delay_s, 0) + " | " + Fixed(w.reconfigured_s, 0) + " | " +
+         Fixed(w.settled_s, 0) + " | " + Fixed(w.iae_h3_cm_s, 0) + " / " +
+         Fixed(wo.iae_h3_cm_s, 0) + " | " + Fixed(w.peak_levels_cm[0], 1) + "/" +
+         Fixed(w.peak_levels_cm[1], 1) + "/" + Fixed(w.peak_levels_cm[2], 1) + " | " +
+         (w.overflowed ? "yes" : "no") + " | " +
+         (r.failures.empty() ? "pass" : "FAIL: " + r.failures[0]) + " |\n";
+  }
+  if (campaign_run) {
+    t += "\nFault-free campaign: " + campaign.name + ", " + Fixed(campaign_hours, 1) + " h, " +
+         std::to_string(campaign.false_alarms) + " false alarm(s), F_ACT set " +
+         std::to_string(campaign.f_act_rises_fault_free) + " time(s) (rejected by the MMOs), " +
+         "largest detection function " + Fixed(campaign.max_detection_fault_free, 4) + ": " +
+         (campaign_failures.empty() ? "pass" : "FAIL: " + campaign_failures[0]) + "\n";
+  }
+  return t;
+}
+
+std::string ValidationSummary::JUnitXml(const std::string& suite_name) const {
+  const size_t tests = runs.size() + (campaign_run ? 1 : 0);
+  int failed = 0;
+  for (const auto& r : runs) failed += r.failures.empty() ? 0 : 1;
+  if (campaign_run && !campaign_failures.empty()) ++failed;
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"" +
+                  XmlEscape(suite_name) + "\" tests=\"" + std::to_string(tests) + "\" failures=\"" +
+                  std::to_string(failed) + "\">\n";
+  auto add = [&](const std::string& name, const std::vector<std::string>& problems) {
+    x += "  <testcase classname=\"" + XmlEscape(suite_name) + "\" name=\"" + XmlEscape(name) + "\"";
+    if (problems.empty()) {
+      x += "/>\n";
+      return;
+    }
+    std::string all;
+    for (const auto& f : problems) all += (all.empty() ? "" : "; ") + f;
+    x += ">\n    <failure message=\"" + XmlEscape(all) + "\"/>\n  </testcase>\n";
+  };
+  for (const auto& r : runs) add(r.with_reconfiguration.name, r.failures);
+  if (campaign_run) add(campaign.name, campaign_failures);
+  x += "</testsuite>\n";
+  return x;
+}
+
+}  // namespace anfis::plant
