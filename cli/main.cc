@@ -6,12 +6,15 @@
 #include "accept_command.h"
 #include "anfis/core/error.h"
 #include "anfis/core/version.h"
+#include "calibrate_command.h"
 #include "command.h"
+#include "emit_command.h"
 #include "eval_command.h"
 #include "fit_command.h"
 #include "plot_command.h"
 #include "search_command.h"
 #include "train_command.h"
+#include "validate_command.h"
 
 namespace anfis::cli {
 
@@ -35,6 +38,9 @@ int main(int argc, char** argv) {
   anfis::cli::RegisterSearch(app);
   anfis::cli::RegisterEval(app);
   anfis::cli::RegisterAccept(app);
+  anfis::cli::RegisterValidate(app);
+  anfis::cli::RegisterEmit(app);
+  anfis::cli::RegisterCalibrate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -81,9 +81,10 @@ void RegisterSimulate(CLI::App& app) {
   cmd->add_option("--decimals", args->decimals, "decimals per CSV cell (-1: exact round trip)")
       ->check(CLI::Range(-1, 17))
       ->capture_default_str();
-  cmd->add_option("--columns", args->columns,
-                  "write only these trace columns (comma-separated; t_s and the rig log columns are "
-                  "always kept)")
+  cmd->add_option(
+         "--columns", args->columns,
+         "write only these trace columns (comma-separated; t_s and the rig log columns are "
+         "always kept)")
       ->delimiter(',');
   cmd->add_flag("-q,--quiet", args->quiet, "print only the summary");
   cmd->callback([args] {

@@ -1,0 +1,61 @@
+// anfis emit --models <dir> --fdi <fdi.json> --out <dir>: constexpr tables of the six observers
+// and the FDI configuration plus a thin instantiation of runtime::FdiSystem (codegen/emitter.h).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "anfis/codegen/emitter.h"
+#include "anfis/core/error.h"
+#include "anfis/core/fdi_config.h"
+#include "anfis/core/fdi_observers.h"
+#include "emit_command.h"
+
+namespace anfis::cli {
+namespace {
+
+struct EmitArgs {
+  std::string models = "models/observers";
+  std::string fdi = "models/fdi.json";
+  std::string out;
+  std::string scalar = "double";
+  codegen::EmitOptions options;
+  bool quiet = false;
+};
+
+void Run(const EmitArgs& a) {
+  codegen::EmitOptions options = a.options;
+  options.scalar = a.scalar == "float" ? codegen::Scalar::kFloat : codegen::Scalar::kDouble;
+  std::string why;
+  if (!options.IsValid(&why)) throw Error("anfis emit", why);
+  const FdiConfig config = LoadFdiConfig(a.fdi);
+  const FdiObserverSet set =
+      FdiObserverSet::Load(a.models, config.sample_time_s, config.band_min_cm, config.band_max_cm);
+  const codegen::EmitSummary sum = codegen::EmitFdi(set, config, options);
+  codegen::WriteEmitted(sum, a.out);
+  if (!a.quiet) std::printf("%s -> %s\n", sum.BriefReport().c_str(), a.out.c_str());
+}
+
+}  // namespace
+
+void RegisterEmit(CLI::App& app) {
+  auto args = std::make_shared<EmitArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "emit", "generate firmware C++ (constexpr tables + runtime instantiation) for the FDI");
+  cmd->add_option("--models", args->models, "folder with x12.json ... x32.json")
+      ->capture_default_str();
+  cmd->add_option("--fdi", args->fdi, "FDI configuration (anfis.fdi/1)")->capture_default_str();
+  cmd->add_option("--out", args->out, "output folder")->required();
+  cmd->add_option("--scalar", args->scalar, "floating-point type of the firmware")
+      ->check(CLI::IsMember({"double", "float"}))
+      ->capture_default_str();
+  cmd->add_option("--namespace", args->options.name_space, "C++ namespace of the generated code")
+      ->capture_default_str();
+  cmd->add_option("--prefix", args->options.file_prefix, "prefix of the generated file names");
+  cmd->add_option("--include-prefix", args->options.include_prefix,
+                  "path the .cc uses to include the generated header");
+  cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
+  cmd->callback([args]() { Run(*args); });
+}
+
+}  // namespace anfis::cli

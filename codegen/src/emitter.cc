@@ -1,0 +1,342 @@
+#include "anfis/codegen/emitter.h"
+
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "anfis/core/atomic_file.h"
+#include "anfis/core/error.h"
+#include "anfis/core/json_cursor.h"
+#include "anfis/core/model_json.h"
+#include "anfis/core/version.h"
+
+namespace anfis::codegen {
+
+namespace {
+
+using runtime::FdiParameters;
+
+bool IsIdentifier(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+}
+
+// A number of the chosen scalar type, printed with max_digits10 digits so it round-trips.
+class NumberFormat {
+ public:
+  explicit NumberFormat(Scalar scalar) : scalar_(scalar) {}
+  std::string operator()(double v) const {
+    char buf[64];
+    if (scalar_ == Scalar::kFloat) {
+      std::snprintf(buf, sizeof buf, "%.*gf", std::numeric_limits<float>::max_digits10,
+                    static_cast<double>(static_cast<float>(v)));
+    } else {
+      std::snprintf(buf, sizeof buf, "%.*g", std::numeric_limits<double>::max_digits10, v);
+    }
+    std::string s = buf;
+    // "1" -> "1.0" (or "1.0f") so that every literal is a floating-point literal.
+    const bool has_point = s.find_first_of(".eEn") != std::string::npos;
+    if (!has_point) {
+      if (scalar_ == Scalar::kFloat)
+        s.insert(s.size() - 1, ".0");
+      else
+        s += ".0";
+    }
+    return s;
+  }
+  const char* type() const { return scalar_ == Scalar::kFloat ? "float" : "double"; }
+  std::size_t size() const { return scalar_ == Scalar::kFloat ? sizeof(float) : sizeof(double); }
+
+ private:
+  Scalar scalar_;
+};
+
+std::string Upper(const std::string& name) {
+  std::string s = name;
+  if (!s.empty()) s[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])));
+  return s;
+}
+
+std::string JoinNumbers(const double* v, std::size_t n, const NumberFormat& fmt, int per_line) {
+  std::string s;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i % static_cast<std::size_t>(per_line) == 0) s += "\n    ";
+    s += fmt(v[i]);
+    if (i + 1 < n) s += ", ";
+  }
+  return s;
+}
+
+const char* SignalEnum(runtime::ObserverSignal s) {
+  switch (s) {
+    case runtime::ObserverSignal::kH1:
+      return "kH1";
+    case runtime::ObserverSignal::kH2:
+      return "kH2";
+    case runtime::ObserverSignal::kH3:
+      return "kH3";
+    case runtime::ObserverSignal::kU1:
+      return "kU1";
+    case runtime::ObserverSignal::kU2:
+      return "kU2";
+    case runtime::ObserverSignal::kSelf:
+      return "kSelf";
+  }
+  return "kSelf";
+}
+
+struct ObserverSizes {
+  std::size_t inputs = 0, mfs = 0, rules = 0, lag = 0;
+};
+
+std::string EmitObserver(const FdiObserverSet& set, std::size_t slot, const FdiConfig& config,
+                         const NumberFormat& fmt, ObserverSizes* max_sizes, std::size_t* bytes) {
+  const AnfisModel& m = set.model(slot);
+  const runtime::SugenoView<double> v = m.View();
+  const std::string id = "k" + Upper(FdiObserverNames()[slot]);
+  const std::size_t n = v.num_inputs, num_mfs = runtime::SugenoNumMfs(v);
+  const std::size_t num_cons = v.num_rules * runtime::SugenoConsequentStride(n);
+  const bool scatter = v.partition == runtime::Partition::kScatter;
+  std::string s;
+  s += "// " + FdiObserverNames()[slot] + ": " + m.output() + " estimated from";
+  for (const ModelInput& in : m.inputs()) s += " " + in.name;
+  s += "\n// " + std::to_string(v.num_rules) + " rules, " + (scatter ? "scatter" : "grid") +
+       " partition, " + std::to_string(num_mfs) + " Gaussian/bell MFs.\n";
+  s += "inline constexpr ::anfis::runtime::MembershipKind " + id + "MfKinds[" +
+       std::to_string(num_mfs) + "] = {";
+  for (std::size_t k = 0; k < num_mfs; ++k) {
+    if (k % 4 == 0) s += "\n    ";
+    s += v.mf_kinds[k] == runtime::MembershipKind::kGaussian
+             ? "::anfis::runtime::MembershipKind::kGaussian"
+             : "::anfis::runtime::MembershipKind::kGeneralizedBell";
+    if (k + 1 < num_mfs) s += ", ";
+  }
+  s += "};\n";
+  const std::size_t num_params = num_mfs * runtime::kMembershipParamStride;
+  s += "inline constexpr Scalar " + id + "MfParams[" + std::to_string(num_params) + "] = {" +
+       JoinNumbers(v.mf_params, num_params, fmt, 3) + "};\n";
+  s += "inline constexpr Scalar " + id + "Offsets[" + std::to_string(n) + "] = {" +
+       JoinNumbers(v.input_offsets, n, fmt, 4) + "};\n";
+  s += "inline constexpr Scalar " + id + "Scales[" + std::to_string(n) + "] = {" +
+       JoinNumbers(v.input_scales, n, fmt, 4) + "};\n";
+  s += "inline constexpr Scalar " + id + "Consequents[" + std::to_string(num_cons) + "] = {" +
+       JoinNumbers(v.consequents, num_cons, fmt, static_cast<int>(n + 1)) + "};\n";
+  std::string mf_counts = "nullptr";
+  if (!scatter) {
+    s += "inline constexpr std::size_t " + id + "MfCounts[" + std::to_string(n) + "] = {";
+    for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + std::to_string(v.mf_counts[i]) + "u";
+    s += "};\n";
+    mf_counts = id + "MfCounts";
+    *bytes += n * sizeof(std::size_t);
+  }
+  const auto& regs = set.regressors(slot);
+  s += "inline constexpr ::anfis::runtime::ObserverRegressorRef " + id + "Regressors[" +
+       std::to_string(regs.size()) + "] = {";
+  std::size_t lag = 0;
+  for (std::size_t i = 0; i < regs.size(); ++i) {
+    s += std::string(i % 4 == 0 ? "\n    " : "") +
+         "{::anfis::runtime::ObserverSignal::" + SignalEnum(regs[i].signal) + ", " +
+         std::to_string(regs[i].lag) + "u}";
+    if (i + 1 < regs.size()) s += ", ";
+    lag = std::max<std::size_t>(lag, regs[i].lag);
+  }
+  s += "};\n";
+  s += "inline constexpr ::anfis::runtime::ObserverTable<Scalar> " + id + " = {\n    {" +
+       (scatter ? "::anfis::runtime::Partition::kScatter" : "::anfis::runtime::Partition::kGrid") +
+       ", " + std::to_string(n) + "u, " + std::to_string(v.num_rules) + "u, " + mf_counts + ", " +
+       id + "MfKinds, " + id + "MfParams, " + id + "Offsets, " + id + "Scales, " + id +
+       "Consequents},\n    " + id + "Regressors, " + fmt(config.band_min_cm) + ", " +
+       fmt(config.band_max_cm) + "};\n\n";
+  *bytes +=
+      num_mfs * sizeof(runtime::MembershipKind) + (num_params + 2 * n + num_cons + 2) * fmt.size() +
+      regs.size() * sizeof(runtime::ObserverRegressorRef) + sizeof(runtime::ObserverTable<double>);
+  max_sizes->inputs = std::max(max_sizes->inputs, n);
+  max_sizes->mfs = std::max(max_sizes->mfs, num_mfs);
+  max_sizes->rules = std::max(max_sizes->rules, v.num_rules);
+  max_sizes->lag = std::max(max_sizes->lag, lag);
+  return s;
+}
+
+std::string U32(std::uint32_t v) { return std::to_string(v) + "u"; }
+std::string Bool(bool b) { return b ? "true" : "false"; }
+
+std::string EmitController(const std::string& name, const runtime::StateFeedbackConfig<double>& c,
+                           const NumberFormat& fmt) {
+  std::string s;
+  for (int i = 0; i < 3; ++i) {
+    s += "  p." + name + ".gains.k[" + std::to_string(i) + "] = " + fmt(c.gains.k[i]) + ";\n";
+  }
+  s += "  p." + name + ".gains.k_i = " + fmt(c.gains.k_i) + ";\n";
+  s += "  p." + name + ".sample_time_s = " + fmt(c.sample_time_s) + ";\n";
+  s += "  p." + name + ".u_min_pct = " + fmt(c.u_min_pct) + ";\n";
+  s += "  p." + name + ".u_max_pct = " + fmt(c.u_max_pct) + ";\n";
+  s += "  p." + name + ".tracking_time_s = " + fmt(c.tracking_time_s) + ";\n";
+  return s;
+}
+
+std::string EmitParameters(const FdiParameters<double>& p, const NumberFormat& fmt) {
+  std::string s = "constexpr ::anfis::runtime::FdiParameters<Scalar> MakeFdiParameters() {\n";
+  s += "  ::anfis::runtime::FdiParameters<Scalar> p{};\n";
+  s += "  // Sensor decision functions, eqs. (17)-(18).\n";
+  for (int i = 0; i < 3; ++i) {
+    for (int m = 0; m < 3; ++m) {
+      s += "  p.sensor_alarms.threshold[" + std::to_string(i) + "][" + std::to_string(m) +
+           "] = " + fmt(p.sensor_alarms.threshold[i][m]) + ";\n";
+    }
+  }
+  s += "  p.sensor_alarms.persistence = " + U32(p.sensor_alarms.persistence) + ";\n";
+  s += "  p.sensor_alarms.hold_off = " + U32(p.sensor_alarms.hold_off) + ";\n";
+  s += "  // Actuator fault detection, eq. (19).\n";
+  s += "  p.actuator.eta_a_threshold = " + fmt(p.actuator.eta_a_threshold) + ";\n";
+  s += "  p.actuator.persistence = " + U32(p.actuator.persistence) + ";\n";
+  s += "  p.actuator.hold_off = " + U32(p.actuator.hold_off) + ";\n";
+  s += "  // Multiple-model observers, eqs. (20)-(22).\n";
+  for (int i = 0; i < 3; ++i) {
+    const std::string t = "  p.mmo_thresholds[" + std::to_string(i) + "].";
+    s += "  p.mmo_observer[" + std::to_string(i) + "] = " + std::to_string(p.mmo_observer[i]) +
+         "u;  // " + FdiObserverNames()[p.mmo_observer[i]] + "\n";
+    s += t + "gamma_a = " + fmt(p.mmo_thresholds[i].gamma_a) + ";\n";
+    s += t + "gamma_b = " + fmt(p.mmo_thresholds[i].gamma_b) + ";\n";
+    s += t + "gamma_c = " + fmt(p.mmo_thresholds[i].gamma_c) + ";\n";
+    s += t + "gamma_u = " + fmt(p.mmo_thresholds[i].gamma_u) + ";\n";
+  }
+  s += std::string("  p.fu_mode = ::anfis::runtime::FuMode::") +
+       (p.fu_mode == runtime::FuMode::kPaper ? "kPaper" : "kResidual") + ";\n";
+  s += "  p.exclusive = " + Bool(p.exclusive) + ";\n";
+  s += "  p.mmo_offset_correction = " + Bool(p.mmo_offset_correction) + ";\n";
+  s += "  p.rearm_samples = " + U32(p.rearm_samples) + ";\n";
+  s += std::string("  p.detection = ::anfis::runtime::DetectionFunction::") +
+       (p.detection == runtime::DetectionFunction::kPaper ? "kPaper" : "kTank1Residual") + ";\n";
+  s += "  p.onset_fraction = " + fmt(p.onset_fraction) + ";\n";
+  s += "  p.live_zero_enabled = " + Bool(p.live_zero_enabled) + ";\n";
+  s += "  p.live_zero.live_zero_ma = " + fmt(p.live_zero.live_zero_ma) + ";\n";
+  s += "  p.live_zero.persistence = " + U32(p.live_zero.persistence) + ";\n";
+  s += "  // Confirmation, eq. (23).\n";
+  s += "  p.confirmation.persistence = " + U32(p.confirmation.persistence) + ";\n";
+  s += "  p.confirmation.hold_off = " + U32(p.confirmation.hold_off) + ";\n";
+  s += "  p.mmo_rewind_samples = " + U32(p.mmo_rewind_samples) + ";\n";
+  s += "  // Control (Fig. 3) and reconfiguration, eq. (24).\n";
+  s += EmitController("u1_control", p.u1_control, fmt);
+  s += EmitController("u2_control", p.u2_control, fmt);
+  s += "  p.u2_held_pct = " + fmt(p.u2_held_pct) + ";\n";
+  s += "  p.reconfigure_on_alarm = " + Bool(p.reconfigure_on_alarm) + ";\n";
+  s += "  p.sensor_reconfiguration = " + Bool(p.sensor_reconfiguration) + ";\n";
+  s += "  return p;\n}\n";
+  return s;
+}
+
+std::string Hex64(std::uint64_t v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, v);
+  return buf;
+}
+
+}  // namespace
+
+std::uint64_t Fnv1a64(const std::string& bytes, std::uint64_t seed) {
+  std::uint64_t h = seed;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+bool EmitOptions::IsValid(std::string* error) const {
+  std::string rest = name_space;
+  if (rest.empty()) {
+    *error = "--namespace must not be empty";
+    return false;
+  }
+  for (std::size_t pos; (pos = rest.find("::")) != std::string::npos || !rest.empty();) {
+    const std::string part = pos == std::string::npos ? rest : rest.substr(0, pos);
+    if (!IsIdentifier(part)) {
+      *error = "--namespace \"" + name_space + "\" is not a C++ namespace name";
+      return false;
+    }
+    rest = pos == std::string::npos ? "" : rest.substr(pos + 2);
+  }
+  const bool prefix_ok = std::all_of(file_prefix.begin(), file_prefix.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+  if (!prefix_ok) {
+    *error = "--prefix \"" + file_prefix + "\" may hold letters, digits, '_', '-' and '.' only";
+    return false;
+  }
+  return true;
+}
+
+std::string EmitSummary::BriefReport() const {
+  std::string s = "emitted";
+  for (const auto& f : files) s += " " + f.name + " (" + std::to_string(f.contents.size()) + " B)";
+  return s + "; inputs " + input_hash + "; tables " + std::to_string(table_bytes) + " B";
+}
+
+EmitSummary EmitFdi(const FdiObserverSet& observers, const FdiConfig& config,
+                    const EmitOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error("emit options", why);
+  const NumberFormat fmt(options.scalar);
+
+  // The hash covers the canonical JSON of every input, so any change of a model or of the
+  // configuration changes the banner.
+  std::uint64_t hash = Fnv1a64(DumpJson(FdiConfigJson(config)));
+  for (std::size_t s = 0; s < 6; ++s) hash = Fnv1a64(ModelToJson(observers.model(s)), hash);
+  EmitSummary out;
+  out.input_hash = "fnv1a64:" + Hex64(hash);
+  const std::string banner = std::string("// GENERATED by anfis ") + Version() + " from " +
+                             out.input_hash + ". DO NOT EDIT.\n";
+
+  ObserverSizes sizes;
+  std::string tables;
+  for (std::size_t s = 0; s < 6; ++s) {
+    tables += EmitObserver(observers, s, config, fmt, &sizes, &out.table_bytes);
+  }
+  out.table_bytes += sizeof(runtime::FdiTables<double>);
+
+  const std::string header_name = options.file_prefix + "fdi_tables.h";
+  std::string h = banner;
+  h += "// The six dedicated observers and the FDI configuration (" +
+       (config.description.empty() ? std::string("models/fdi.json") : config.description) +
+       ")\n// as constexpr data for runtime::FdiSystem (runtime/fdi_system.h). Scalar: " +
+       fmt.type() + ".\n";
+  h += "#pragma once\n\n#include <cstddef>\n#include <cstdint>\n\n#include "
+       "\"anfis/runtime/fdi_system.h\"\n\n";
+  h += "namespace " + options.name_space + " {\n\n";
+  h += std::string("using Scalar = ") + fmt.type() + ";\n\n";
+  h += tables;
+  h += EmitParameters(config.params, fmt);
+  h += "\ninline constexpr ::anfis::runtime::FdiTables<Scalar> kFdiTables = {\n    {&kX12, &kX13, "
+       "&kX21, &kX23, &kX31, &kX32}, MakeFdiParameters()};\n\n";
+  h += "// Storage fitted to these observers: inputs, MFs, rules, lag.\n";
+  h += "using Capacity = ::anfis::runtime::ObserverCapacity<" + std::to_string(sizes.inputs) +
+       ", " + std::to_string(sizes.mfs) + ", " + std::to_string(sizes.rules) + ", " +
+       std::to_string(sizes.lag) + ">;\n";
+  h += "inline constexpr std::size_t kRewindSamples = " +
+       std::to_string(config.params.mmo_rewind_samples) + ";\n";
+  h += "using Fdi = ::anfis::runtime::FdiSystem<Scalar, Capacity, kRewindSamples>;\n\n";
+  h += "}  // namespace " + options.name_space + "\n";
+
+  std::string cc = banner;
+  cc += "// One explicit instantiation of the runtime FDI over the generated tables.\n";
+  cc += "#include \"" + options.include_prefix + header_name + "\"\n\n";
+  cc += "template class ::anfis::runtime::FdiSystem<" + options.name_space + "::Scalar, " +
+        options.name_space + "::Capacity, " + options.name_space + "::kRewindSamples>;\n";
+
+  out.files.push_back({header_name, h});
+  out.files.push_back({options.file_prefix + "fdi.cc", cc});
+  return out;
+}
+
+void WriteEmitted(const EmitSummary& summary, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir, "cannot create the folder: " + ec.message());
+  for (const EmittedFile& f : summary.files) WriteFileAtomically(dir + "/" + f.name, f.contents);
+}
+
+}  // namespace anfis::codegen
