@@ -36,6 +36,9 @@ struct SearchConfig {
   int lags_min = 1, lags_max = 3;
   int evaluations = 24;        // NLopt calls per observer (repeats included)
   double parsimony_cm = 5e-4;  // cm of free-run RMSE per parameter
+  // "pooled": the sample-weighted RMSE over all checking logs; "worst_log": the largest RMSE of
+  // any one checking log (the acceptance bound of issue 3 holds per log).
+  bool worst_log = false;
   nlohmann::json training = nlohmann::json::object();  // overrides while searching
 };
 
@@ -44,7 +47,8 @@ SearchConfig ParseSearch(const nlohmann::json& search, const std::string& source
   const JsonCursor j = JsonCursor::Parse(search.dump(), source + " (search)");
   j.RequireObject();
   j.RejectUnknownKeys(
-      {"radius", "sensor_lags", "evaluations", "parsimony_cm_per_parameter", "training"});
+      {"radius", "sensor_lags", "evaluations", "parsimony_cm_per_parameter", "score", "training"});
+  if (j.Has("score")) c.worst_log = j["score"].Choice({"pooled", "worst_log"}) == "worst_log";
   if (j.Has("radius")) {
     const JsonCursor r = j["radius"];
     r.RejectUnknownKeys({"min", "max", "step"});
@@ -98,13 +102,14 @@ ObserverSpec WithSensorLags(const ObserverSpec& base, int lags) {
   return spec;
 }
 
-// Free-run RMSE over every checking log (sample-weighted), cm, against the measured level; a
+// Free-run RMSE over every checking log (sample-weighted, or the worst log's), cm, against the
+// measured level; a
 // divergence on any checking or training log fails the candidate (a whole-log free run over the
 // training logs is not what training fits: hybrid learning is one-step, the output-error step
 // sees windows, so a slow drift shows only there).
 trainer::StructureEvaluation Score(const AnfisModel& model,
                                    const std::vector<SourcedLog>& train_logs,
-                                   const std::vector<SourcedLog>& check_logs) {
+                                   const std::vector<SourcedLog>& check_logs, bool worst_log) {
   trainer::StructureEvaluation e;
   for (const SourcedLog& l : train_logs) {
     const ObserverEvalResult r = EvaluateObserver(model, l.log, l.source);
@@ -115,7 +120,7 @@ trainer::StructureEvaluation Score(const AnfisModel& model,
       return e;
     }
   }
-  double sq = 0.0, n = 0.0;
+  double sq = 0.0, n = 0.0, worst = 0.0;
   for (const SourcedLog& l : check_logs) {
     const ObserverEvalResult r = EvaluateObserver(model, l.log, l.source);
     if (r.diverged) {
@@ -125,9 +130,10 @@ trainer::StructureEvaluation Score(const AnfisModel& model,
       return e;
     }
     sq += r.free_run_rmse * r.free_run_rmse * static_cast<double>(r.num_evaluated);
+    worst = std::max(worst, r.free_run_rmse);
     n += static_cast<double>(r.num_evaluated);
   }
-  e.error = n > 0 ? std::sqrt(sq / n) : 0.0;
+  e.error = worst_log ? worst : (n > 0 ? std::sqrt(sq / n) : 0.0);
   return e;
 }
 
@@ -206,7 +212,7 @@ void RegisterSearch(CLI::App& app) {
         const ObserverSpec spec = WithSensorLags(base, static_cast<int>(p[1]));
         const trainer::ObserverTrainingResult r =
             trainer::TrainObserver(spec, options, train_logs, check_logs);
-        trainer::StructureEvaluation e = Score(r.model, train_logs, check_logs);
+        trainer::StructureEvaluation e = Score(r.model, train_logs, check_logs, config.worst_log);
         e.rules = r.model.num_rules();
         e.parameters = r.hybrid.num_premise_parameters + r.hybrid.num_consequent_parameters;
         return e;
@@ -296,9 +302,9 @@ void RegisterSearch(CLI::App& app) {
         FormatFixed(config.radius_step, 2) + ") and the sensor lag depth in [" +
         std::to_string(config.lags_min) + ", " + std::to_string(config.lags_max) + "], " +
         std::to_string(config.evaluations) +
-        " evaluations per observer. Score: free-run RMSE against the measured level over the "
-        "checking logs + " +
-        FormatFixed(config.parsimony_cm * 1e4, 1) +
+        " evaluations per observer. Score: free-run RMSE against the measured level " +
+        std::string(config.worst_log ? "of the worst checking log" : "over the checking logs") +
+        " + " + FormatFixed(config.parsimony_cm * 1e4, 1) +
         "e-4 cm per parameter; a divergence in the whole-log free run on any checking or "
         "training log fails the candidate. MFs per "
         "input = rules (scatter partition).\n\n";
