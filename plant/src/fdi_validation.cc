@@ -54,6 +54,10 @@ std::string XmlEscape(const std::string& s) {
   return out;
 }
 
+std::string SensorName(int sensor) {
+  return sensor < 0 ? "none" : "L" + std::to_string(sensor + 1);
+}
+
 double Delay(const FdiRunSummary& s, double t) {
   return t >= 0 && s.fault_at_s >= 0 ? t - s.fault_at_s : -1;
 }
@@ -65,6 +69,10 @@ std::vector<std::string> CheckRun(const ValidationRun& run, const FdiRunSummary&
                 ActuatorFaultName(run.expect));
   }
   if (with.false_alarms > 0) f.push_back(std::to_string(with.false_alarms) + " false alarm(s)");
+  if (with.sensor_alarm != run.expect_sensor) {
+    f.push_back("sensor alarm " + SensorName(with.sensor_alarm) + ", expected " +
+                SensorName(run.expect_sensor));
+  }
   if (run.max_alarm_delay_s >= 0 && run.expect != ActuatorFault::kNone && with.alarm_s >= 0 &&
       Delay(with, with.alarm_s) > run.max_alarm_delay_s + 1e-9) {
     f.push_back("alarm " + Fixed(Delay(with, with.alarm_s), 0) + " s after the fault, limit " +
@@ -111,8 +119,8 @@ ValidationSpec LoadValidationSpec(const std::string& path) {
   for (size_t i = 0; i < runs.Size(); ++i) {
     const JsonCursor r = runs[i];
     r.RequireObject();
-    r.RejectUnknownKeys({"scenario", "expect", "max_alarm_delay_s", "paper_alarm_delay_s",
-                         "max_settle_after_reconfiguration_s"});
+    r.RejectUnknownKeys({"scenario", "expect", "expect_sensor_alarm", "max_alarm_delay_s",
+                         "paper_alarm_delay_s", "max_settle_after_reconfiguration_s"});
     ValidationRun run;
     run.scenario_path = r["scenario"].String();
     try {
@@ -124,6 +132,9 @@ ValidationSpec LoadValidationSpec(const std::string& path) {
       r["scenario"].Fail("\"" + run.scenario_path + "\" is not a closed-loop scenario");
     }
     run.expect = ParseAlarm(r["expect"]);
+    if (r.Has("expect_sensor_alarm")) {
+      run.expect_sensor = static_cast<int>(r["expect_sensor_alarm"].IntegerInRange(1, 3)) - 1;
+    }
     if (r.Has("max_alarm_delay_s"))
       run.max_alarm_delay_s = r["max_alarm_delay_s"].NonNegativeNumber();
     if (r.Has("paper_alarm_delay_s")) {
@@ -205,11 +216,12 @@ ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory
 
 std::string ValidationSummary::Table() const {
   std::string t =
-      "| scenario | fault at [s] | F_ACT [s] | alarm | alarm [s] | delay [s] | paper delay [s] | "
+      "| scenario | fault at [s] | F_ACT [s] | alarm | sensor alarm | alarm [s] | delay [s] | "
+      "paper delay [s] | "
       "reconfigured [s] | settled [s] | IAE h3 with / without reconf. [cm.s] | peak h1/h2/h3 [cm] "
       "| "
       "overflow | result |\n"
-      "| --- | --: | --: | --- | --: | --: | --: | --: | --: | --: | --: | --- | --- |\n";
+      "| --- | --: | --: | --- | --- | --: | --: | --: | --: | --: | --: | --: | --- | --- |\n";
   for (const ValidationRunResult& r : runs) {
     const FdiRunSummary& w = r.with_reconfiguration;
     const FdiRunSummary& wo = r.without_reconfiguration;
@@ -218,7 +230,9 @@ std::string ValidationSummary::Table() const {
          (w.alarm == r.run->expect
               ? ""
               : " (expected " + std::string(ActuatorFaultName(r.run->expect)) + ")") +
-         " | " + Fixed(w.alarm_s, 0) + " | " + Fixed(Delay(w, w.alarm_s), 0) + " | " +
+         " | " + SensorName(w.sensor_alarm) +
+         (w.sensor_alarm_s >= 0 ? " at " + Fixed(w.sensor_alarm_s, 0) + " s" : "") + " | " +
+         Fixed(w.alarm_s, 0) + " | " + Fixed(Delay(w, w.alarm_s), 0) + " | " +
          Fixed(r.run->paper_alarm_delay_s, 0) + " | " + Fixed(w.reconfigured_s, 0) + " | " +
          Fixed(w.settled_s, 0) + " | " + Fixed(w.iae_h3_cm_s, 0) + " / " +
          Fixed(wo.iae_h3_cm_s, 0) + " | " + Fixed(w.peak_levels_cm[0], 1) + "/" +

@@ -29,6 +29,7 @@ struct ValidationRun {
   double max_alarm_delay_s = -1;                   // -1: not checked
   double paper_alarm_delay_s = -1;                 // the paper's figure, for the table (-1: none)
   double max_settle_after_reconfiguration_s = -1;  // -1: not checked
+  int expect_sensor = -1;  // the sensor alarm expected (0..2; JSON 1..3), -1: none
 };
 
 struct ValidationSpec {
