@@ -38,14 +38,13 @@ void PrintLine(const std::string& line) { std::fprintf(stderr, "validate: %s\n",
 // functions and the alarms.
 void PlotRun(const Log& trace, const std::string& name, const std::string& path) {
   std::vector<TracePanel> panels = {
-      {{"h1_true_cm", "h2_true_cm", "h3_true_cm", "x12_cm", "x13_cm", "x21_cm", "x23_cm",
-        "r_h3_cm"},
-       "levels and estimates"},
-      {{"eta_a"}, "actuator decision function eta_A, eq. (19)"},
-      {{"u1_cmd_pct", "u1_pct", "u2_pct", "cv1_pos_pct"}, "control inputs"},
-      {{"mmo2_f_A", "mmo2_f_B", "mmo2_f_C", "mmo2_f_U"},
-       "error functions of the MMO of x2, eq. (20)"},
-      {{"f_act", "candidate", "alarm", "reconfigured"}, "flags and alarms"},
+      {{"h1_true_cm", "h2_true_cm", "h3_true_cm", "x12_cm", "x13_cm", "x23_cm", "r_h3_cm"},
+       "levels and estimates (cm)"},
+      {{"detection", "eta_a"}, "detection function against its threshold; eta_A of eq. (19)"},
+      {{"u1_cmd_pct", "u1_pct", "u2_pct", "cv1_pos_pct"}, "control inputs and CV1 position (%)"},
+      {{"mmo1_f_A", "mmo1_f_B", "mmo1_f_C", "mmo1_f_U"}, "error functions of MMO 1, eq. (20) (cm)"},
+      {{"f_act", "candidate", "alarm", "reconfigured"},
+       "F_ACT, candidate and alarm (1 min, 2 max, 3 last, 4 controller), reconfigured"},
   };
   PlotOptions options;
   options.title = name;

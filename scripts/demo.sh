@@ -1,21 +1,30 @@
 #!/usr/bin/env bash
-# The demo on the shipped defaults: the paper's results scenario (h3 set point 20 cm, u2 held at
-# 10 %, CV1 stuck at maximum at 150 s), once with no action and once with the interlock and the
-# reconfiguration to u2 triggered by hand, as the FDI of a later stage will do automatically.
+# The whole pipeline on the shipped data and models: the six trained observers and models/fdi.json
+# are emitted as firmware C++ (anfis emit), the generated code is compiled as firmware compiles it
+# (no exceptions, no RTTI, every warning an error), and the FDI runs in closed loop with the
+# simulated rig on the validation spec (anfis validate): the four valve faults of the paper at
+# 150 s, sensor faults, a fault-free run and a 24 h fault-free campaign, printed against the paper.
+# Retraining the observers (make models, ~15 min) and recalibrating the FDI (anfis calibrate) are
+# separate steps; the committed results are used here.
 set -euo pipefail
 anfis=${1:?usage: demo.sh <anfis binary>}
+cxx=${CXX:-c++}
 mkdir -p out
 
-echo "== Operating point of the paper's results scenario"
-"$anfis" steady-state --h3 20 --u2 10
+echo "== 1. Generate the firmware code from models/observers/ and models/fdi.json"
+"$anfis" emit --models models/observers --fdi models/fdi.json --out out/fdi
 echo
-echo "== CV1 stuck at maximum at 150 s, no action"
-"$anfis" simulate models/scenarios/fault-stuck-at-maximum.json -q -o out/fault-stuck-at-maximum.csv
+echo "== 2. Compile it as firmware: -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Werror"
+"$cxx" -std=c++17 -O2 -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror \
+  -Iruntime/include -Iout/fdi -c out/fdi/fdi.cc -o out/fdi/fdi.o
+if command -v size > /dev/null; then size out/fdi/fdi.o; fi
 echo
-echo "== CV1 stuck at maximum at 150 s, interlock + reconfiguration to u2 by hand at 160 s"
-"$anfis" simulate models/scenarios/paper-results.json --table-every 100 -o out/paper-results.csv
-
-if command -v gnuplot > /dev/null; then
-  gnuplot -e "trace='out/paper-results.csv'; png='out/paper-results.png'" scripts/plot-trace.gp
-  echo "plot: out/paper-results.png"
-fi
+echo "== 3. The FDI in closed loop with the simulated rig (models/fdi-validation.json)"
+plots=()
+if command -v gnuplot > /dev/null; then plots=(--plots out/fdi-plots); fi
+"$anfis" validate --spec models/fdi-validation.json --traces out/fdi-traces \
+  --report out/fdi-validation.md --junit out/fdi-validation.xml "${plots[@]}"
+echo
+echo "Paper (fault at 150 s): alarm at 163 s (stuck at minimum), 153 s (stuck at maximum),"
+echo "184 s (stuck at last position). Traces: out/fdi-traces/, report: out/fdi-validation.md"
+if [ ${#plots[@]} -gt 0 ]; then echo "Plots (Figs. 12-15 style): out/fdi-plots/"; fi
