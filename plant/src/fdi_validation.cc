@@ -216,17 +216,19 @@ ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory
 
 std::string ValidationSummary::Table() const {
   std::string t =
-      "| scenario | fault at [s] | F_ACT [s] | alarm | sensor alarm | alarm [s] | delay [s] | "
+      "| scenario | fault at [s] | F_ACT [s] | identified [s] | alarm | sensor alarm | alarm [s] | "
+      "delay [s] | "
       "paper delay [s] | "
       "reconfigured [s] | settled [s] | IAE h3 with / without reconf. [cm.s] | peak h1/h2/h3 [cm] "
       "| "
       "overflow | result |\n"
-      "| --- | --: | --: | --- | --- | --: | --: | --: | --: | --: | --: | --: | --- | --- |\n";
+      "| --- | --: | --: | --: | --- | --- | --: | --: | --: | --: | --: | --: | --: | --- | --- "
+      "|\n";
   for (const ValidationRunResult& r : runs) {
     const FdiRunSummary& w = r.with_reconfiguration;
     const FdiRunSummary& wo = r.without_reconfiguration;
     t += "| " + w.name + " | " + Fixed(w.fault_at_s, 0) + " | " + Fixed(w.detection_s, 0) + " | " +
-         ActuatorFaultName(w.alarm) +
+         Fixed(w.candidate_s, 0) + " | " + ActuatorFaultName(w.alarm) +
          (w.alarm == r.run->expect
               ? ""
               : " (expected " + std::string(ActuatorFaultName(r.run->expect)) + ")") +
