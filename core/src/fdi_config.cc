@@ -62,8 +62,9 @@ void ReadSensorAlarms(const JsonCursor& c, runtime::SensorAlarmConfig<double>* o
 
 void ReadMmo(const JsonCursor& c, runtime::FdiParameters<double>* p) {
   c.RequireObject();
-  c.RejectUnknownKeys(
-      {"observers", "thresholds_cm", "f_u", "exclusive", "rewind_samples", "offset_correction"});
+  c.RejectUnknownKeys({"observers", "thresholds_cm", "f_u", "exclusive", "rewind_samples",
+                       "offset_correction", "elimination", "c_min_move_pct",
+                       "c_min_control_error_cm"});
   const JsonCursor names = c["observers"];
   if (names.Size() != 3) names.Fail("must name 3 observers (the MMOs of states 1, 2, 3)");
   const JsonCursor thresholds = c["thresholds_cm"];
@@ -87,6 +88,10 @@ void ReadMmo(const JsonCursor& c, runtime::FdiParameters<double>* p) {
   p->fu_mode = f_u == "paper" ? runtime::FuMode::kPaper : runtime::FuMode::kResidual;
   p->exclusive = c.BoolOr("exclusive", true);
   p->mmo_offset_correction = c.BoolOr("offset_correction", true);
+  p->mmo_elimination = c.BoolOr("elimination", true);
+  p->c_min_move_pct = c.Has("c_min_move_pct") ? c["c_min_move_pct"].NumberInRange(0, 100) : 0.0;
+  p->c_min_control_error_cm =
+      c.Has("c_min_control_error_cm") ? c["c_min_control_error_cm"].NonNegativeNumber() : 0.0;
   p->mmo_rewind_samples =
       static_cast<std::uint32_t>(c["rewind_samples"].IntegerInRange(0, kFdiMaxRewindSamples));
 }
@@ -155,9 +160,13 @@ FdiConfig ParseFdiConfig(const std::string& text, const std::string& source) {
 
   const JsonCursor conf = root["confirmation"];
   conf.RequireObject();
-  conf.RejectUnknownKeys({"persistence_samples", "hold_off_samples"});
+  conf.RejectUnknownKeys({"persistence_samples", "hold_off_samples", "required_mmos"});
   p.confirmation.persistence = Count(conf["persistence_samples"]);
   p.confirmation.hold_off = Count(conf["hold_off_samples"]);
+  p.confirmation.required_mmos =
+      conf.Has("required_mmos")
+          ? static_cast<std::uint32_t>(conf["required_mmos"].IntegerInRange(1, 3))
+          : 3;
 
   const JsonCursor control = root["control"];
   control.RequireObject();
@@ -211,12 +220,16 @@ ordered_json FdiConfigJson(const FdiConfig& c) {
               {"f_u", p.fu_mode == runtime::FuMode::kPaper ? "paper" : "residual"},
               {"exclusive", p.exclusive},
               {"offset_correction", p.mmo_offset_correction},
+              {"elimination", p.mmo_elimination},
+              {"c_min_move_pct", p.c_min_move_pct},
+              {"c_min_control_error_cm", p.c_min_control_error_cm},
               {"rewind_samples", p.mmo_rewind_samples}};
   j["live_zero"] = {{"enabled", p.live_zero_enabled},
                     {"threshold_ma", p.live_zero.live_zero_ma},
                     {"persistence_samples", p.live_zero.persistence}};
   j["confirmation"] = {{"persistence_samples", p.confirmation.persistence},
-                       {"hold_off_samples", p.confirmation.hold_off}};
+                       {"hold_off_samples", p.confirmation.hold_off},
+                       {"required_mmos", p.confirmation.required_mmos}};
   j["control"] = {{"u1", ControllerJson(p.u1_control)},
                   {"u2", ControllerJson(p.u2_control)},
                   {"u2_held_pct", p.u2_held_pct}};

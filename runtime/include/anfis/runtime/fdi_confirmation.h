@@ -263,8 +263,12 @@ class LiveZeroMonitor {
 struct ConfirmationConfig {
   std::uint32_t persistence = 1;  // consecutive samples of the same candidate
   std::uint32_t hold_off = 0;     // samples after F_ACT is first set before candidates count
+  // MMOs that must identify the fault, 1 ... 3; eq. (23) as printed: all 3. With fewer, no other
+  // MMO may identify a different model (docs/fdi.md: on this plant only the observers of h1 see
+  // u1).
+  std::uint32_t required_mmos = 3;
 
-  bool IsValid() const { return persistence >= 1; }
+  bool IsValid() const { return persistence >= 1 && required_mmos >= 1 && required_mmos <= 3; }
 };
 
 template <typename T, typename Counter = std::uint32_t>
@@ -275,12 +279,15 @@ class FaultConfirmation {
   FaultConfirmation() : FaultConfirmation(ConfirmationConfig{}) {}
   explicit FaultConfirmation(const ConfirmationConfig& config)
       : persistence_(fdi_internal::EffectivePersistence<Counter>(config.persistence)),
-        hold_off_(fdi_internal::EffectiveHoldOff<Counter>(config.hold_off)) {}
+        hold_off_(fdi_internal::EffectiveHoldOff<Counter>(config.hold_off)),
+        required_(config.required_mmos < 1
+                      ? 1
+                      : (config.required_mmos > 3 ? 3 : static_cast<int>(config.required_mmos))) {}
 
   // `mmo`: the decisions of the MMOs of states 0, 1, 2. Returns alarm().
   ActuatorFault Step(const MmoDecision<T> (&mmo)[3], bool f_act, bool loop_lost) {
     if (f_act || since_f_act_ > 0) since_f_act_ = fdi_internal::SaturatingIncrement(since_f_act_);
-    candidate_ = Candidate(mmo, loop_lost);
+    candidate_ = Candidate(mmo, loop_lost, required_);
     const bool eligible = f_act && since_f_act_ > hold_off_ && candidate_ != ActuatorFault::kNone;
     if (run_.Step(eligible ? static_cast<int>(candidate_) : -1, persistence_) &&
         alarm_ == ActuatorFault::kNone) {
@@ -301,30 +308,38 @@ class FaultConfirmation {
   }
 
  private:
-  static ActuatorFault Candidate(const MmoDecision<T> (&mmo)[3], bool loop_lost) {
+  static ActuatorFault Candidate(const MmoDecision<T> (&mmo)[3], bool loop_lost, int required) {
     for (const auto& d : mmo) {
       if (!d.valid) return ActuatorFault::kNone;
     }
     if (loop_lost) {
       // The valve behaves as closed: only the u1 = 0 % model explains the levels.
-      for (const auto& d : mmo) {
-        if (d.b[kMmoModelA] || !d.b[kMmoModelB]) return ActuatorFault::kNone;
-      }
-      return ActuatorFault::kControllerFailure;
+      int closed = 0;
+      for (const auto& d : mmo) closed += (!d.b[kMmoModelA] && d.b[kMmoModelB]) ? 1 : 0;
+      return closed >= required ? ActuatorFault::kControllerFailure : ActuatorFault::kNone;
     }
     ActuatorFault found = ActuatorFault::kNone;
+    int found_model = -1;
     for (int model = kMmoModelA; model <= kMmoModelC; ++model) {
-      bool all = true;
-      for (const auto& d : mmo) all = all && d.identified[model];
-      if (!all) continue;
+      int count = 0;
+      for (const auto& d : mmo) count += d.identified[model] ? 1 : 0;
+      if (count < required) continue;
       if (found != ActuatorFault::kNone) return ActuatorFault::kNone;  // ambiguous
       found = FaultOfModel(model);
+      found_model = model;
+    }
+    // No MMO may identify another of A, B, C (with all three required this cannot happen).
+    for (const auto& d : mmo) {
+      for (int model = kMmoModelA; found_model >= 0 && model <= kMmoModelC; ++model) {
+        if (model != found_model && d.identified[model]) return ActuatorFault::kNone;
+      }
     }
     return found;
   }
 
   Counter persistence_;
   Counter hold_off_;
+  int required_;
   Counter since_f_act_ = 0;
   fdi_internal::CandidateRun<Counter> run_;
   ActuatorFault candidate_ = ActuatorFault::kNone;

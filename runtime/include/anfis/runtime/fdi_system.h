@@ -8,19 +8,36 @@
 // the observers are trained on what they see), the u1 loop current (mA) and the h3 set point (cm).
 // Step() returns every estimate, error and decision function, flag and alarm, and the commands u1,
 // u2 (%) to hold until k+1 plus the CV1 interlock request. The observers' u regressors must have
-// lag
-// >= 1 (Init() refuses a lag-0 input: the command of sample k is computed from the estimates of k).
+// lag >= 1 (Init() refuses a lag-0 input: the command of sample k is computed from the estimates
+// of k).
 //
-// Multiple-model observers. The MMO of state i (an observer slot that estimates state i, chosen by
-// FdiParameters::mmo_observer) runs four copies of that observer once F_ACT is set: A with u1 = 0
-// %, B with u1 = 100 %, C with u1 frozen, U with the actual u1. When F_ACT rises the plant has
-// already been under the fault for a while, so the copies are not started from the current estimate
-// (which has followed the actual u1 all along); they are re-simulated: a twin of the observer runs
-// `mmo_rewind_samples` = W samples behind (fed from a ring of the complete past samples), and at
-// the rising edge the four copies start from the twin at k-W and replay samples k-W ... k with
-// their own u1; C freezes u1 at its value at k-W. The replay costs 4 W observer evaluations in that
-// one sample (bounded: W <= MaxRewind). Before W samples exist the twin is at sample 0 and the
-// replay is shorter.
+// Detection. F_ACT is set by the detection function (eq. (19)'s eta_A, or eta_11 of eq. (18):
+// DetectionFunction) above its threshold for `persistence` samples, or by the loss of the u1
+// signal (4-20 mA live zero): a lost signal closes CV1 exactly as the observers, fed u1 = 0,
+// predict, so no residual ever sees it. The threshold is low (early detection, as the paper says);
+// a false F_ACT in a process perturbation is rejected by the confirmation, and after
+// `rearm_samples` without an alarm, with the detection function back below its threshold and the
+// loop alive, the detection re-arms (F_ACT off, MMOs stopped).
+//
+// Multiple-model observers. MMO i (i = 0, 1, 2) runs four copies of the dedicated observer in slot
+// FdiParameters::mmo_observer[i] once F_ACT is set: A with u1 = 0 %, B with u1 = 100 %, C with u1
+// frozen, U with the actual u1, each compared with the measurement of the state that observer
+// estimates (docs/fdi.md: which observers can tell the four inputs apart). When F_ACT rises the
+// plant has been under the fault for a while, so the copies are re-simulated: a twin of the
+// observer runs `mmo_rewind_samples` = W samples behind (fed from a ring of the complete past
+// samples); at the rising edge the twin is brought forward to the estimated onset (the last sample
+// at which the detection function was below onset_fraction x its threshold, or the loop was alive;
+// at most W back) and the four copies replay the samples since with their own u1 (C frozen at u1 at
+// the onset). That one sample costs at most W + 4 W observer evaluations per MMO (bounded). With
+// `mmo_offset_correction` every error function is taken relative to its value at the onset, so a
+// steady observer bias does not eat the thresholds of eq. (22). With `mmo_elimination` a model
+// whose error has exceeded its threshold once since the start can no longer be identified: a
+// valve fault is explained by its model from the onset on, while a disturbance that the loop
+// compensates (a drain in tank 1 looks like a valve stuck at its last position once the loop has
+// made up for it) is not, during the transient; and C is identified only once the command has
+// moved at least c_min_move_pct from the frozen value (the detectability condition) while h3 is
+// at least c_min_control_error_cm off its set point: a disturbance the loop has compensated
+// leaves h3 at its set point with the command elsewhere, the same levels as a stuck valve.
 //
 // Reconfiguration, eq. (24): when an actuator alarm is confirmed (and reconfiguration is enabled),
 // u1 stops (0 %), the interlock isolates CV1, and h3 passes to the u2 state feedback with integral
@@ -75,6 +92,9 @@ struct FdiParameters {
   ActuatorDetectorConfig<T> actuator;  // eq. (19)
   std::uint8_t mmo_observer[3];        // observer slots of the three MMOs (distinct)
   bool mmo_offset_correction;          // error functions relative to the replay start
+  bool mmo_elimination;                // a model once above its threshold is out until re-arm
+  T c_min_move_pct;                    // C needs |u1 - frozen u1| >= this (detectability), %
+  T c_min_control_error_cm;            // C needs |r - h3| >= this: the loop is not in control
   std::uint32_t rearm_samples;         // re-arm after this long without alarm; 0 = never
   DetectionFunction detection;         // eq. (19) or the tank-1 residual
   T onset_fraction;                    // MMO replay starts where detection was < this x threshold
@@ -310,6 +330,21 @@ class FdiSystem {
         out.mmo[i] = ComputeMmoDecision(in.h_cm[state], e[kMmoA] + off, e[kMmoB] + off,
                                         e[kMmoC] + off, e[kMmoU] + off, params_.mmo_thresholds[i],
                                         params_.fu_mode, params_.exclusive);
+        if (params_.mmo_elimination) {
+          for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+            if (out.mmo[i].b[m]) mmo_rejected_[i][m] = true;
+            if (mmo_rejected_[i][m]) out.mmo[i].identified[m] = false;
+          }
+        }
+        // A valve stuck where the loop holds it is indistinguishable from a disturbance the loop
+        // compensates until the command has left the frozen value (docs/fdi.md).
+        const T move = u1_seen - frozen_u1_[i];
+        const T control_error = in.h3_ref_cm - in.h_cm[2];
+        if (!(move >= params_.c_min_move_pct || -move >= params_.c_min_move_pct) ||
+            !(control_error >= params_.c_min_control_error_cm ||
+              -control_error >= params_.c_min_control_error_cm)) {
+          out.mmo[i].identified[kMmoC] = false;
+        }
       }
     }
     out.alarm = confirmation_.Step(out.mmo, mmo_active_ && out.f_act, out.loop_lost);  // eq. (23)
@@ -450,6 +485,9 @@ class FdiSystem {
 
   void StartMmo(const T sample[kNumObserverSignals], const T h_cm[3], bool loop_lost_at_start) {
     mmo_active_ = true;
+    for (auto& row : mmo_rejected_) {
+      for (bool& r : row) r = false;
+    }
     f_act_samples_ = 0;
     const std::size_t w = params_.mmo_rewind_samples;
     T estimate;
@@ -515,10 +553,11 @@ class FdiSystem {
   Observer twins_[3];
   Observer mmo_[3][kNumMmoModels];
   T frozen_u1_[3] = {T(0), T(0), T(0)};
-  T mmo_offset_[3] = {T(0), T(0), T(0)};  // x - x_hat at the replay start, cm
-  std::uint32_t f_act_samples_ = 0;       // samples with F_ACT on and no alarm, saturating
-  std::uint32_t since_low_ = 0;           // samples since the detection function was quiet
-  std::uint32_t since_loop_ok_ = 0;       // samples since the u1 loop current was alive
+  T mmo_offset_[3] = {T(0), T(0), T(0)};      // x - x_hat at the replay start, cm
+  bool mmo_rejected_[3][kNumMmoModels] = {};  // the model's error exceeded its threshold
+  std::uint32_t f_act_samples_ = 0;           // samples with F_ACT on and no alarm, saturating
+  std::uint32_t since_low_ = 0;               // samples since the detection function was quiet
+  std::uint32_t since_loop_ok_ = 0;           // samples since the u1 loop current was alive
   T ring_[kRing][kNumObserverSignals] = {};
   std::size_t ring_head_ = 0;
   std::size_t ring_count_ = 0;
