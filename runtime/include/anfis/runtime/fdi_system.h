@@ -176,6 +176,7 @@ FdiOutput<To> ConvertFdiOutput(const FdiOutput<From>& o) {
   }
   r.failed_sensor = o.failed_sensor;
   r.eta_a = static_cast<To>(o.eta_a);
+  r.detection = static_cast<To>(o.detection);
   r.f_act = o.f_act;
   r.mmo_active = o.mmo_active;
   r.loop_lost = o.loop_lost;
