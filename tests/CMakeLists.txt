@@ -4,3 +4,9 @@ add_subdirectory(core)
 add_subdirectory(plant)
 add_subdirectory(trainer)
 add_subdirectory(cli)
+# The closed-loop FDI validation spec of the default models (docs/fdi.md): every fault identified,
+# no false alarm over the runs and the 24 h campaign, settling and delay bounds. Exit 1 on failure.
+add_test(NAME fdi_closed_loop_validation
+         COMMAND $<TARGET_FILE:anfis> validate --spec models/fdi-validation.json --quiet
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_subdirectory(codegen)

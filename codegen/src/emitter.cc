@@ -1,7 +1,9 @@
 #include "anfis/codegen/emitter.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -25,16 +27,77 @@ bool IsIdentifier(const std::string& s) {
   });
 }
 
-// A number of the chosen scalar type, printed with max_digits10 digits so it round-trips.
+// C++ keywords and alternative tokens (C++20 included, so the code still builds there).
+bool IsKeyword(const std::string& s) {
+  static const std::string kKeywords =
+      " alignas alignof and and_eq asm auto bitand bitor bool break case catch char char8_t"
+      " char16_t char32_t class compl concept const consteval constexpr constinit const_cast"
+      " continue co_await co_return co_yield decltype default delete do double dynamic_cast else"
+      " enum explicit export extern false float for friend goto if inline int long mutable"
+      " namespace new noexcept not not_eq nullptr operator or or_eq private protected public"
+      " register reinterpret_cast requires return short signed sizeof static static_assert"
+      " static_cast struct switch template this thread_local throw true try typedef typeid"
+      " typename union unsigned using virtual void volatile wchar_t while xor xor_eq ";
+  return kKeywords.find(" " + s + " ") != std::string::npos;
+}
+
+// Names the implementation reserves: a leading underscore (reserved at global scope, and with an
+// upper-case letter everywhere) or a double underscore.
+bool IsReserved(const std::string& s) {
+  return (!s.empty() && s[0] == '_') || s.find("__") != std::string::npos;
+}
+
+// Text from models and configuration made safe for a // comment: a control character would end
+// the comment (or a backslash at a line end continue it into the code).
+std::string CommentText(const std::string& text) {
+  std::string s = text;
+  for (char& c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) c = ' ';
+    if (c == '\\') c = '/';
+  }
+  return s;
+}
+
+// `text` as // comment lines of at most `width` characters (words longer than that stay whole).
+std::string CommentBlock(const std::string& text, std::size_t width = 100) {
+  std::string out, line = "//";
+  std::size_t pos = 0;
+  const std::string t = CommentText(text);
+  while (pos < t.size()) {
+    const std::size_t start = t.find_first_not_of(' ', pos);
+    if (start == std::string::npos) break;
+    std::size_t end = t.find(' ', start);
+    if (end == std::string::npos) end = t.size();
+    const std::string word = t.substr(start, end - start);
+    if (line.size() > 2 && line.size() + 1 + word.size() > width) {
+      out += line + "\n";
+      line = "//";
+    }
+    line += " " + word;
+    pos = end;
+  }
+  return line.size() > 2 ? out + line + "\n" : out;
+}
+
+// A number of the chosen scalar type, printed with max_digits10 digits so it round-trips. A value
+// the type cannot hold (a double beyond FLT_MAX in a float build) is an error, not "inf".
 class NumberFormat {
  public:
   explicit NumberFormat(Scalar scalar) : scalar_(scalar) {}
   std::string operator()(double v) const {
     char buf[64];
     if (scalar_ == Scalar::kFloat) {
+      const float f = static_cast<float>(v);
+      if (!std::isfinite(f)) {
+        std::snprintf(buf, sizeof buf, "%.17g", v);
+        throw Error("emit --scalar float",
+                    std::string("the value ") + buf + " is not a finite float");
+      }
       std::snprintf(buf, sizeof buf, "%.*gf", std::numeric_limits<float>::max_digits10,
-                    static_cast<double>(static_cast<float>(v)));
+                    static_cast<double>(f));
     } else {
+      if (!std::isfinite(v)) throw Error("emit", "a value to emit is not finite");
       std::snprintf(buf, sizeof buf, "%.*g", std::numeric_limits<double>::max_digits10, v);
     }
     std::string s = buf;
@@ -61,14 +124,32 @@ std::string Upper(const std::string& name) {
   return s;
 }
 
-std::string JoinNumbers(const double* v, std::size_t n, const NumberFormat& fmt, int per_line) {
+// Items of an initializer list, `per_line` to a line, without trailing blanks.
+std::string JoinItems(const std::vector<std::string>& items, std::size_t per_line) {
   std::string s;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i % static_cast<std::size_t>(per_line) == 0) s += "\n    ";
-    s += fmt(v[i]);
-    if (i + 1 < n) s += ", ";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    s += i % per_line == 0 ? "\n    " : " ";
+    s += items[i];
+    if (i + 1 < items.size()) s += ",";
   }
   return s;
+}
+
+std::string JoinNumbers(const double* v, std::size_t n, const NumberFormat& fmt, int per_line) {
+  std::vector<std::string> items;
+  items.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) items.push_back(fmt(v[i]));
+  return JoinItems(items, static_cast<std::size_t>(per_line));
+}
+
+// Static footprint of one observer's constexpr data in scalar T (sizeof on this host).
+template <typename T>
+std::size_t ObserverBytes(std::size_t n, std::size_t num_mfs, std::size_t num_cons,
+                          std::size_t num_regs, bool grid) {
+  return num_mfs * sizeof(runtime::MembershipKind) +
+         (num_mfs * runtime::kMembershipParamStride + 2 * n + num_cons) * sizeof(T) +
+         (grid ? n * sizeof(std::size_t) : 0) + num_regs * sizeof(runtime::ObserverRegressorRef) +
+         sizeof(runtime::ObserverTable<T>);
 }
 
 const char* SignalEnum(runtime::ObserverSignal s) {
@@ -102,20 +183,19 @@ std::string EmitObserver(const FdiObserverSet& set, std::size_t slot, const FdiC
   const std::size_t num_cons = v.num_rules * runtime::SugenoConsequentStride(n);
   const bool scatter = v.partition == runtime::Partition::kScatter;
   std::string s;
-  s += "// " + FdiObserverNames()[slot] + ": " + m.output() + " estimated from";
-  for (const ModelInput& in : m.inputs()) s += " " + in.name;
-  s += "\n// " + std::to_string(v.num_rules) + " rules, " + (scatter ? "scatter" : "grid") +
-       " partition, " + std::to_string(num_mfs) + " Gaussian/bell MFs.\n";
-  s += "inline constexpr ::anfis::runtime::MembershipKind " + id + "MfKinds[" +
-       std::to_string(num_mfs) + "] = {";
+  std::string about = FdiObserverNames()[slot] + ": " + m.output() + " estimated from";
+  for (const ModelInput& in : m.inputs()) about += " " + in.name;
+  about += "; " + std::to_string(v.num_rules) + " rules, " + (scatter ? "scatter" : "grid") +
+           " partition, " + std::to_string(num_mfs) + " MFs.";
+  s += CommentBlock(about);
+  std::vector<std::string> kinds;
   for (std::size_t k = 0; k < num_mfs; ++k) {
-    if (k % 4 == 0) s += "\n    ";
-    s += v.mf_kinds[k] == runtime::MembershipKind::kGaussian
-             ? "::anfis::runtime::MembershipKind::kGaussian"
-             : "::anfis::runtime::MembershipKind::kGeneralizedBell";
-    if (k + 1 < num_mfs) s += ", ";
+    kinds.push_back(v.mf_kinds[k] == runtime::MembershipKind::kGaussian
+                        ? "::anfis::runtime::MembershipKind::kGaussian"
+                        : "::anfis::runtime::MembershipKind::kGeneralizedBell");
   }
-  s += "};\n";
+  s += "inline constexpr ::anfis::runtime::MembershipKind " + id + "MfKinds[" +
+       std::to_string(num_mfs) + "] = {" + JoinItems(kinds, 2) + "};\n";
   const std::size_t num_params = num_mfs * runtime::kMembershipParamStride;
   s += "inline constexpr Scalar " + id + "MfParams[" + std::to_string(num_params) + "] = {" +
        JoinNumbers(v.mf_params, num_params, fmt, 3) + "};\n";
@@ -127,33 +207,31 @@ std::string EmitObserver(const FdiObserverSet& set, std::size_t slot, const FdiC
        JoinNumbers(v.consequents, num_cons, fmt, static_cast<int>(n + 1)) + "};\n";
   std::string mf_counts = "nullptr";
   if (!scatter) {
-    s += "inline constexpr std::size_t " + id + "MfCounts[" + std::to_string(n) + "] = {";
-    for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + std::to_string(v.mf_counts[i]) + "u";
-    s += "};\n";
+    std::vector<std::string> counts;
+    for (std::size_t i = 0; i < n; ++i) counts.push_back(std::to_string(v.mf_counts[i]) + "u");
+    s += "inline constexpr std::size_t " + id + "MfCounts[" + std::to_string(n) + "] = {" +
+         JoinItems(counts, 8) + "};\n";
     mf_counts = id + "MfCounts";
-    *bytes += n * sizeof(std::size_t);
   }
   const auto& regs = set.regressors(slot);
-  s += "inline constexpr ::anfis::runtime::ObserverRegressorRef " + id + "Regressors[" +
-       std::to_string(regs.size()) + "] = {";
+  std::vector<std::string> refs;
   std::size_t lag = 0;
-  for (std::size_t i = 0; i < regs.size(); ++i) {
-    s += std::string(i % 4 == 0 ? "\n    " : "") +
-         "{::anfis::runtime::ObserverSignal::" + SignalEnum(regs[i].signal) + ", " +
-         std::to_string(regs[i].lag) + "u}";
-    if (i + 1 < regs.size()) s += ", ";
-    lag = std::max<std::size_t>(lag, regs[i].lag);
+  for (const runtime::ObserverRegressorRef& r : regs) {
+    refs.push_back(std::string("{::anfis::runtime::ObserverSignal::") + SignalEnum(r.signal) +
+                   ", " + std::to_string(r.lag) + "u}");
+    lag = std::max<std::size_t>(lag, r.lag);
   }
-  s += "};\n";
+  s += "inline constexpr ::anfis::runtime::ObserverRegressorRef " + id + "Regressors[" +
+       std::to_string(regs.size()) + "] = {" + JoinItems(refs, 2) + "};\n";
   s += "inline constexpr ::anfis::runtime::ObserverTable<Scalar> " + id + " = {\n    {" +
        (scatter ? "::anfis::runtime::Partition::kScatter" : "::anfis::runtime::Partition::kGrid") +
        ", " + std::to_string(n) + "u, " + std::to_string(v.num_rules) + "u, " + mf_counts + ", " +
-       id + "MfKinds, " + id + "MfParams, " + id + "Offsets, " + id + "Scales, " + id +
+       id + "MfKinds, " + id + "MfParams,\n     " + id + "Offsets, " + id + "Scales, " + id +
        "Consequents},\n    " + id + "Regressors, " + fmt(config.band_min_cm) + ", " +
        fmt(config.band_max_cm) + "};\n\n";
-  *bytes +=
-      num_mfs * sizeof(runtime::MembershipKind) + (num_params + 2 * n + num_cons + 2) * fmt.size() +
-      regs.size() * sizeof(runtime::ObserverRegressorRef) + sizeof(runtime::ObserverTable<double>);
+  *bytes += fmt.size() == sizeof(float)
+                ? ObserverBytes<float>(n, num_mfs, num_cons, regs.size(), !scatter)
+                : ObserverBytes<double>(n, num_mfs, num_cons, regs.size(), !scatter);
   max_sizes->inputs = std::max(max_sizes->inputs, n);
   max_sizes->mfs = std::max(max_sizes->mfs, num_mfs);
   max_sizes->rules = std::max(max_sizes->rules, v.num_rules);
@@ -208,6 +286,9 @@ std::string EmitParameters(const FdiParameters<double>& p, const NumberFormat& f
        (p.fu_mode == runtime::FuMode::kPaper ? "kPaper" : "kResidual") + ";\n";
   s += "  p.exclusive = " + Bool(p.exclusive) + ";\n";
   s += "  p.mmo_offset_correction = " + Bool(p.mmo_offset_correction) + ";\n";
+  s += "  p.mmo_elimination = " + Bool(p.mmo_elimination) + ";\n";
+  s += "  p.c_min_move_pct = " + fmt(p.c_min_move_pct) + ";\n";
+  s += "  p.c_min_control_error_cm = " + fmt(p.c_min_control_error_cm) + ";\n";
   s += "  p.rearm_samples = " + U32(p.rearm_samples) + ";\n";
   s += std::string("  p.detection = ::anfis::runtime::DetectionFunction::") +
        (p.detection == runtime::DetectionFunction::kPaper ? "kPaper" : "kTank1Residual") + ";\n";
@@ -218,6 +299,7 @@ std::string EmitParameters(const FdiParameters<double>& p, const NumberFormat& f
   s += "  // Confirmation, eq. (23).\n";
   s += "  p.confirmation.persistence = " + U32(p.confirmation.persistence) + ";\n";
   s += "  p.confirmation.hold_off = " + U32(p.confirmation.hold_off) + ";\n";
+  s += "  p.confirmation.required_mmos = " + U32(p.confirmation.required_mmos) + ";\n";
   s += "  p.mmo_rewind_samples = " + U32(p.mmo_rewind_samples) + ";\n";
   s += "  // Control (Fig. 3) and reconfiguration, eq. (24).\n";
   s += EmitController("u1_control", p.u1_control, fmt);
@@ -247,24 +329,49 @@ std::uint64_t Fnv1a64(const std::string& bytes, std::uint64_t seed) {
 }
 
 bool EmitOptions::IsValid(std::string* error) const {
-  std::string rest = name_space;
-  if (rest.empty()) {
+  if (name_space.empty()) {
     *error = "--namespace must not be empty";
     return false;
   }
-  for (std::size_t pos; (pos = rest.find("::")) != std::string::npos || !rest.empty();) {
-    const std::string part = pos == std::string::npos ? rest : rest.substr(0, pos);
+  // Every "::"-separated part must be an identifier, so "a::" and "::a" fail on an empty part.
+  bool first = true;
+  for (std::size_t pos = 0;;) {
+    const std::size_t sep = name_space.find("::", pos);
+    const std::string part = name_space.substr(pos, sep == std::string::npos ? sep : sep - pos);
     if (!IsIdentifier(part)) {
-      *error = "--namespace \"" + name_space + "\" is not a C++ namespace name";
+      *error = "--namespace \"" + name_space + "\" is not a C++ namespace name (\"" + part +
+               "\" is not an identifier)";
       return false;
     }
-    rest = pos == std::string::npos ? "" : rest.substr(pos + 2);
+    if (IsKeyword(part) || IsReserved(part) || (first && part == "std")) {
+      *error = "--namespace \"" + name_space + "\": \"" + part +
+               "\" is a C++ keyword or a name reserved to the implementation";
+      return false;
+    }
+    first = false;
+    if (sep == std::string::npos) break;
+    pos = sep + 2;
+  }
+  if (name_space == "anfis::runtime") {
+    *error = "--namespace \"anfis::runtime\" would clash with the runtime's own names (kX12 ...)";
+    return false;
   }
   const bool prefix_ok = std::all_of(file_prefix.begin(), file_prefix.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
   });
   if (!prefix_ok) {
     *error = "--prefix \"" + file_prefix + "\" may hold letters, digits, '_', '-' and '.' only";
+    return false;
+  }
+  // The include prefix goes between the quotes of an #include: no quote, backslash or control
+  // character, and no absolute path (the generated files must not depend on this machine).
+  const bool include_ok = std::all_of(include_prefix.begin(), include_prefix.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u >= 0x20 && u != 0x7f && c != '"' && c != '\\';
+  });
+  if (!include_ok || (!include_prefix.empty() && include_prefix[0] == '/')) {
+    *error = "--include-prefix \"" + CommentText(include_prefix) +
+             "\" must be a relative path without quotes, backslashes or control characters";
     return false;
   }
   return true;
@@ -296,14 +403,18 @@ EmitSummary EmitFdi(const FdiObserverSet& observers, const FdiConfig& config,
   for (std::size_t s = 0; s < 6; ++s) {
     tables += EmitObserver(observers, s, config, fmt, &sizes, &out.table_bytes);
   }
-  out.table_bytes += sizeof(runtime::FdiTables<double>);
+  out.table_bytes += options.scalar == Scalar::kFloat ? sizeof(runtime::FdiTables<float>)
+                                                      : sizeof(runtime::FdiTables<double>);
 
   const std::string header_name = options.file_prefix + "fdi_tables.h";
+  const std::string cc_name = options.file_prefix + "fdi.cc";
   std::string h = banner;
-  h += "// The six dedicated observers and the FDI configuration (" +
-       (config.description.empty() ? std::string("models/fdi.json") : config.description) +
-       ")\n// as constexpr data for runtime::FdiSystem (runtime/fdi_system.h). Scalar: " +
-       fmt.type() + ".\n";
+  h +=
+      CommentBlock(std::string("The six dedicated observers and the FDI configuration as constexpr "
+                               "data for runtime::FdiSystem (runtime/fdi_system.h). Scalar: ") +
+                   fmt.type() + ". Compile and link " + cc_name +
+                   ": it holds the one instantiation of the FDI, declared extern here.");
+  if (!config.description.empty()) h += CommentBlock("Configuration: " + config.description);
   h += "#pragma once\n\n#include <cstddef>\n#include <cstdint>\n\n#include "
        "\"anfis/runtime/fdi_system.h\"\n\n";
   h += "namespace " + options.name_space + " {\n\n";
@@ -319,16 +430,20 @@ EmitSummary EmitFdi(const FdiObserverSet& observers, const FdiConfig& config,
   h += "inline constexpr std::size_t kRewindSamples = " +
        std::to_string(config.params.mmo_rewind_samples) + ";\n";
   h += "using Fdi = ::anfis::runtime::FdiSystem<Scalar, Capacity, kRewindSamples>;\n\n";
-  h += "}  // namespace " + options.name_space + "\n";
+  h += "}  // namespace " + options.name_space + "\n\n";
+  const std::string& ns = options.name_space;
+  const std::string instance = "::anfis::runtime::FdiSystem<\n    " + ns + "::Scalar, " + ns +
+                               "::Capacity, " + ns + "::kRewindSamples>";
+  h += "// Instantiated once, in " + cc_name + ".\n";
+  h += "extern template class " + instance + ";\n";
 
   std::string cc = banner;
   cc += "// One explicit instantiation of the runtime FDI over the generated tables.\n";
   cc += "#include \"" + options.include_prefix + header_name + "\"\n\n";
-  cc += "template class ::anfis::runtime::FdiSystem<" + options.name_space + "::Scalar, " +
-        options.name_space + "::Capacity, " + options.name_space + "::kRewindSamples>;\n";
+  cc += "template class " + instance + ";\n";
 
   out.files.push_back({header_name, h});
-  out.files.push_back({options.file_prefix + "fdi.cc", cc});
+  out.files.push_back({cc_name, cc});
   return out;
 }
 

@@ -6,14 +6,20 @@
 //
 // Files, named <prefix><name>:
 //   fdi_tables.h  the tables, `kFdiTables`, `Capacity`, `kRewindSamples` and `using Fdi = ...`
-//   fdi.cc        an explicit instantiation of the FdiSystem (so a firmware build compiles the
-//                 whole runtime once, and a test target can check it with -Werror)
+//   fdi.cc        the explicit instantiation of the FdiSystem that the header declares `extern
+//                 template`: a firmware build compiles the whole runtime once, in this file, with
+//                 its own flags (cmake/AnfisGenerated.cmake: -Werror -fno-exceptions -fno-rtti),
+//                 and every user of the header links it
 // Determinism: the text depends only on the models, the configuration and the options: no
 // timestamp, no path of this machine; every number printed with max_digits10 digits of the
-// chosen scalar, so it round-trips exactly. The banner names the tool version and a FNV-1a 64 hash
-// of the canonical JSON of the inputs.
+// chosen scalar, so it round-trips exactly (a value a float cannot hold is an error, not "inf").
+// The banner names the tool version and a FNV-1a 64 hash of the canonical JSON of the inputs; text
+// taken from the inputs into comments (descriptions, input names) loses control characters and
+// backslashes, so it cannot end a comment early. Golden copies: tests/golden/ (update.sh).
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,6 +36,9 @@ struct EmitOptions {
   std::string file_prefix;               // prepended to every file name
   std::string include_prefix;            // how fdi.cc includes the header ("" = same folder)
 
+  // Namespace: "::"-separated identifiers, none a keyword or reserved (leading '_', "__"), not
+  // std and not anfis::runtime itself. Prefix: letters, digits, '_', '-', '.'. Include prefix: a
+  // relative path without quotes, backslashes or control characters.
   bool IsValid(std::string* error) const;
 };
 

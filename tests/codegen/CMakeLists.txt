@@ -1,0 +1,39 @@
+# The code generator (codegen/, `anfis emit`) and the code it generates, built the way firmware
+# builds it (cmake/AnfisGenerated.cmake): a double and a float build of the default models,
+# regenerated whenever the models, the FDI configuration or the tool change.
+include(${PROJECT_SOURCE_DIR}/cmake/AnfisGenerated.cmake)
+
+set(_anfis_models ${PROJECT_SOURCE_DIR}/models/observers)
+set(_anfis_fdi ${PROJECT_SOURCE_DIR}/models/fdi.json)
+# The double build is the golden one (tests/golden/): default namespace, no prefix.
+anfis_generated_fdi(codegen_fdi_double SCALAR double NAMESPACE anfis_fdi
+  MODELS ${_anfis_models} FDI ${_anfis_fdi})
+# The float build: its own namespace and file names, so one test can include both.
+anfis_generated_fdi(codegen_fdi_float SCALAR float NAMESPACE anfis_fdi_float PREFIX float_
+  MODELS ${_anfis_models} FDI ${_anfis_fdi})
+
+# Text of the generated files: golden files, determinism, banner, hash, round trips, errors.
+anfis_add_test(codegen_emitter_test SOURCES emitter_test.cc DEPS anfis_codegen anfis_core)
+target_compile_definitions(codegen_emitter_test PRIVATE
+  ANFIS_GENERATED_DOUBLE_DIR="${codegen_fdi_double_GENERATED_DIR}")
+add_dependencies(codegen_emitter_test codegen_fdi_double)
+
+# `anfis emit` end to end: exit codes, messages, nothing written on errors.
+anfis_add_test(codegen_emit_cli_test SOURCES emit_cli_test.cc DEPS anfis_core)
+target_compile_definitions(codegen_emit_cli_test PRIVATE ANFIS_CLI="$<TARGET_FILE:anfis>")
+add_dependencies(codegen_emit_cli_test anfis)
+
+# The compiled tables against the JSON models and the interpreter; footprint.
+anfis_add_test(codegen_generated_tables_test SOURCES generated_tables_test.cc
+  DEPS codegen_fdi_double codegen_fdi_float anfis_codegen anfis_core)
+
+# The generated FDI in closed loop against the host interpreter (double and float).
+anfis_add_test(codegen_generated_loop_test SOURCES generated_loop_test.cc
+  DEPS codegen_fdi_double codegen_fdi_float anfis_plant_validation anfis_core)
+
+# Heap use of the generated FDI (operator new replaced, malloc/calloc/realloc wrapped at link
+# time) and finite outputs for any finite input.
+anfis_add_test(codegen_generated_heap_test SOURCES generated_heap_test.cc
+  DEPS codegen_fdi_double codegen_fdi_float anfis_plant_validation anfis_core)
+target_link_options(codegen_generated_heap_test PRIVATE
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
