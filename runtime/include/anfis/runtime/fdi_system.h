@@ -192,7 +192,9 @@ FdiOutput<To> ConvertFdiOutput(const FdiOutput<From>& o) {
 // Init() failures, for firmware start-up diagnostics.
 enum class FdiInitStatus : std::uint8_t {
   kOk = 0,
-  kBadObserver,    // null, does not fit Capacity, invalid, wrong slot/state, or a u lag of 0
+  kBadObserver,    // null, does not fit Capacity, invalid, reads a level other than the
+                   // slot's sensor, or a u lag of 0 (the estimated state is not in the table:
+                   // the host loader checks it, core/fdi_observers.h)
   kBadParameters,  // thresholds, MMO slots, rewind, controllers or levels invalid
 };
 
@@ -428,6 +430,10 @@ class FdiSystem {
     if (p.mmo_rewind_samples > MaxRewind) return false;
     if (!p.u1_control.IsValid() || !p.u2_control.IsValid()) return false;
     if (!IsFinite(p.u2_held_pct)) return false;
+    if (!IsFinite(p.c_min_move_pct) || !IsFinite(p.c_min_control_error_cm) ||
+        !IsFinite(p.onset_fraction)) {
+      return false;
+    }
     if (p.live_zero_enabled && !IsFinite(p.live_zero.live_zero_ma)) return false;
     return true;
   }
