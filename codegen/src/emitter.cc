@@ -111,6 +111,7 @@ class NumberFormat {
     }
     return s;
   }
+  Scalar scalar() const { return scalar_; }
   const char* type() const { return scalar_ == Scalar::kFloat ? "float" : "double"; }
   std::size_t size() const { return scalar_ == Scalar::kFloat ? sizeof(float) : sizeof(double); }
 
@@ -145,11 +146,34 @@ std::string JoinNumbers(const double* v, std::size_t n, const NumberFormat& fmt,
 // Static footprint of one observer's constexpr data in scalar T (sizeof on this host).
 template <typename T>
 std::size_t ObserverBytes(std::size_t n, std::size_t num_mfs, std::size_t num_cons,
-                          std::size_t num_regs, bool grid) {
+                          std::size_t num_regs, bool grid, bool reciprocals) {
   return num_mfs * sizeof(runtime::MembershipKind) +
          (num_mfs * runtime::kMembershipParamStride + 2 * n + num_cons) * sizeof(T) +
-         (grid ? n * sizeof(std::size_t) : 0) + num_regs * sizeof(runtime::ObserverRegressorRef) +
-         sizeof(runtime::ObserverTable<T>);
+         (reciprocals ? (n + num_mfs) * sizeof(T) : 0) + (grid ? n * sizeof(std::size_t) : 0) +
+         num_regs * sizeof(runtime::ObserverRegressorRef) + sizeof(runtime::ObserverTable<T>);
+}
+
+// The interpreter's reciprocals (1.0 / scale, 1.0 / sigma) hold in the emitted scalar too: for
+// float, every nearest float of a double reciprocal must be IsReciprocalOf the nearest float of
+// its value, or the float build goes without them (e.g. a sigma below 1 / FLT_MAX).
+bool ReciprocalsFit(const runtime::SugenoView<double>& v,
+                    const runtime::SugenoReciprocals<double>& rec, Scalar scalar) {
+  if (rec.inv_scales == nullptr || rec.inv_widths == nullptr) return false;
+  if (scalar == Scalar::kDouble) return true;  // checked by the set (ObserverTableFits)
+  const auto fits = [](double inverse, double value) {
+    const float f = static_cast<float>(inverse);
+    return std::isfinite(f) && runtime::IsReciprocalOf(f, static_cast<float>(value));
+  };
+  for (std::size_t i = 0; i < v.num_inputs; ++i) {
+    if (!fits(rec.inv_scales[i], v.input_scales[i])) return false;
+  }
+  for (std::size_t k = 0; k < runtime::SugenoNumMfs(v); ++k) {
+    if (!fits(rec.inv_widths[k],
+              v.mf_params[k * runtime::kMembershipParamStride + runtime::kMfWidth])) {
+      return false;
+    }
+  }
+  return true;
 }
 
 const char* SignalEnum(runtime::ObserverSignal s) {
@@ -223,15 +247,28 @@ std::string EmitObserver(const FdiObserverSet& set, std::size_t slot, const FdiC
   }
   s += "inline constexpr ::anfis::runtime::ObserverRegressorRef " + id + "Regressors[" +
        std::to_string(regs.size()) + "] = {" + JoinItems(refs, 2) + "};\n";
+  const runtime::ObserverTable<double>& host = set.table(slot);
+  const bool fast = ReciprocalsFit(v, host.reciprocals, fmt.scalar());
+  std::string reciprocals = "nullptr, nullptr";
+  if (fast) {
+    s += "// 1 / scale and 1 / sigma: the fast path (runtime/sugeno_fast.h).\n";
+    s += "inline constexpr Scalar " + id + "InvScales[" + std::to_string(n) + "] = {" +
+         JoinNumbers(host.reciprocals.inv_scales, n, fmt, 4) + "};\n";
+    s += "inline constexpr Scalar " + id + "InvWidths[" + std::to_string(num_mfs) + "] = {" +
+         JoinNumbers(host.reciprocals.inv_widths, num_mfs, fmt, 4) + "};\n";
+    reciprocals = id + "InvScales, " + id + "InvWidths";
+  }
+  // state, sensor: x_ij 1-based, as the set read them from the model.
   s += "inline constexpr ::anfis::runtime::ObserverTable<Scalar> " + id + " = {\n    {" +
        (scatter ? "::anfis::runtime::Partition::kScatter" : "::anfis::runtime::Partition::kGrid") +
        ", " + std::to_string(n) + "u, " + std::to_string(v.num_rules) + "u, " + mf_counts + ", " +
        id + "MfKinds, " + id + "MfParams,\n     " + id + "Offsets, " + id + "Scales, " + id +
        "Consequents},\n    " + id + "Regressors, " + fmt(config.band_min_cm) + ", " +
-       fmt(config.band_max_cm) + "};\n\n";
+       fmt(config.band_max_cm) + ",\n    " + std::to_string(host.state) + "u, " +
+       std::to_string(host.sensor) + "u, {" + reciprocals + "}};\n\n";
   *bytes += fmt.size() == sizeof(float)
-                ? ObserverBytes<float>(n, num_mfs, num_cons, regs.size(), !scatter)
-                : ObserverBytes<double>(n, num_mfs, num_cons, regs.size(), !scatter);
+                ? ObserverBytes<float>(n, num_mfs, num_cons, regs.size(), !scatter, fast)
+                : ObserverBytes<double>(n, num_mfs, num_cons, regs.size(), !scatter, fast);
   max_sizes->inputs = std::max(max_sizes->inputs, n);
   max_sizes->mfs = std::max(max_sizes->mfs, num_mfs);
   max_sizes->rules = std::max(max_sizes->rules, v.num_rules);
@@ -289,6 +326,7 @@ std::string EmitParameters(const FdiParameters<double>& p, const NumberFormat& f
   s += "  p.mmo_elimination = " + Bool(p.mmo_elimination) + ";\n";
   s += "  p.c_min_move_pct = " + fmt(p.c_min_move_pct) + ";\n";
   s += "  p.c_min_control_error_cm = " + fmt(p.c_min_control_error_cm) + ";\n";
+  s += "  p.mmo_separation_cm = " + fmt(p.mmo_separation_cm) + ";\n";
   s += "  p.rearm_samples = " + U32(p.rearm_samples) + ";\n";
   s += std::string("  p.detection = ::anfis::runtime::DetectionFunction::") +
        (p.detection == runtime::DetectionFunction::kPaper ? "kPaper" : "kTank1Residual") + ";\n";

@@ -64,7 +64,7 @@ void ReadMmo(const JsonCursor& c, runtime::FdiParameters<double>* p) {
   c.RequireObject();
   c.RejectUnknownKeys({"observers", "thresholds_cm", "f_u", "exclusive", "rewind_samples",
                        "offset_correction", "elimination", "c_min_move_pct",
-                       "c_min_control_error_cm"});
+                       "c_min_control_error_cm", "separation_cm"});
   const JsonCursor names = c["observers"];
   if (names.Size() != 3) names.Fail("must name 3 observers (the MMOs of states 1, 2, 3)");
   const JsonCursor thresholds = c["thresholds_cm"];
@@ -92,6 +92,7 @@ void ReadMmo(const JsonCursor& c, runtime::FdiParameters<double>* p) {
   p->c_min_move_pct = c.Has("c_min_move_pct") ? c["c_min_move_pct"].NumberInRange(0, 100) : 0.0;
   p->c_min_control_error_cm =
       c.Has("c_min_control_error_cm") ? c["c_min_control_error_cm"].NonNegativeNumber() : 0.0;
+  p->mmo_separation_cm = c.Has("separation_cm") ? c["separation_cm"].NonNegativeNumber() : 0.0;
   p->mmo_rewind_samples =
       static_cast<std::uint32_t>(c["rewind_samples"].IntegerInRange(0, kFdiMaxRewindSamples));
 }
@@ -223,6 +224,7 @@ ordered_json FdiConfigJson(const FdiConfig& c) {
               {"elimination", p.mmo_elimination},
               {"c_min_move_pct", p.c_min_move_pct},
               {"c_min_control_error_cm", p.c_min_control_error_cm},
+              {"separation_cm", p.mmo_separation_cm},
               {"rewind_samples", p.mmo_rewind_samples}};
   j["live_zero"] = {{"enabled", p.live_zero_enabled},
                     {"threshold_ma", p.live_zero.live_zero_ma},

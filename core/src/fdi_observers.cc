@@ -94,6 +94,7 @@ FdiObserverSet FdiObserverSet::FromModels(std::array<AnfisModel, 6> models,
     }
     CheckFits<HostFdiCapacity>(m, src);
     auto regs = std::make_unique<std::vector<runtime::ObserverRegressorRef>>();
+    int sensor_read = -1;  // the level the model reads, 0-based
     for (size_t i = 0; i < m.num_inputs(); ++i) {
       const ModelInput& in = m.inputs()[i];
       const std::string where = src + ": /inputs/" + std::to_string(i);
@@ -119,14 +120,37 @@ FdiObserverSet FdiObserverSet::FromModels(std::array<AnfisModel, 6> models,
                                         " exceeds the FDI runtime's " +
                                         std::to_string(HostFdiCapacity::kMaxLag));
       }
+      if (level) sensor_read = static_cast<int>(signal);
       regs->push_back({signal, static_cast<std::uint32_t>(in.lag)});
+    }
+    if (sensor_read < 0) {
+      throw Error(src + ": /inputs", "observer " + FdiObserverNames()[s] +
+                                         " reads no level: it "
+                                         "must read " +
+                                         kLevelNames[sensor] + " (its sensor)");
+    }
+    // The fast path's constants (runtime/sugeno_fast.h), or none: a bell MF, or a width or
+    // scale without a normal reciprocal, keeps the observer on SugenoEvaluate.
+    const runtime::SugenoView<double> view = models[s].View();
+    auto inverses =
+        std::make_unique<std::vector<double>>(view.num_inputs + runtime::SugenoNumMfs(view));
+    runtime::SugenoReciprocals<double> reciprocals{nullptr, nullptr};
+    if (runtime::ComputeSugenoReciprocals(view, inverses->data(),
+                                          inverses->data() + view.num_inputs)) {
+      reciprocals = {inverses->data(), inverses->data() + view.num_inputs};
+    } else {
+      inverses->clear();
     }
     set.models_[s] = std::make_unique<AnfisModel>(std::move(models[s]));
     set.sources_[s] = src;
     set.regressors_[s] = std::move(regs);
+    set.reciprocals_[s] = std::move(inverses);
+    // state and sensor 1-based (x_ij), from /output and the level read.
     set.tables_[s] =
         std::make_unique<runtime::ObserverTable<double>>(runtime::ObserverTable<double>{
-            set.models_[s]->View(), set.regressors_[s]->data(), band_min_cm, band_max_cm});
+            set.models_[s]->View(), set.regressors_[s]->data(), band_min_cm, band_max_cm,
+            static_cast<std::uint8_t>(state + 1), static_cast<std::uint8_t>(sensor_read + 1),
+            reciprocals});
     if (!runtime::ObserverTableFits<double, HostFdiCapacity>(*set.tables_[s])) {
       throw Error(src, "the model does not fit the FDI runtime's observer table");
     }

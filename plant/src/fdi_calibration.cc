@@ -216,6 +216,7 @@ FdiCalibrationSummary CalibrateFdi(const FdiConfig& start, const FdiCalibrationS
   // 3. MMO errors after F_ACT: the matching model in the fault runs, U in the fault-free runs.
   FdiConfig probe = config;
   for (auto& g : probe.params.mmo_thresholds) g = {kOff, kOff, kOff, kOff};  // no alarm
+  probe.params.mmo_separation_cm = 0;  // nor identification by separation
   double match[3][4] = {};
   bool seen[3][4] = {};
   nlohmann::json fault_runs = nlohmann::json::array();

@@ -341,14 +341,32 @@ TEST_F(EmitterTest, EveryDoubleLiteralIsTheJsonValueBitForBit) {
         ++compared;
       }
     }
+    // The fast path's reciprocals (runtime/sugeno_fast.h): 1.0 / scale and 1.0 / sigma of the
+    // JSON values, the doubles the interpreter computes.
+    const std::vector<std::string> inv_scales = ArrayLiterals(text, id + "InvScales");
+    ASSERT_EQ(inv_scales.size(), json.scales.size()) << id;
+    for (std::size_t k = 0; k < inv_scales.size(); ++k) {
+      EXPECT_EQ(Bits(ParseDouble(inv_scales[k])), Bits(1.0 / json.scales[k])) << id << " " << k;
+    }
+    const std::vector<std::string> inv_widths = ArrayLiterals(text, id + "InvWidths");
+    ASSERT_EQ(inv_widths.size() * 3, json.mf_params.size()) << id;
+    for (std::size_t k = 0; k < inv_widths.size(); ++k) {
+      EXPECT_EQ(Bits(ParseDouble(inv_widths[k])), Bits(1.0 / json.mf_params[k * 3 + 1]))
+          << id << " " << k;
+    }
   }
   EXPECT_GT(compared, 1000u);
 
   // Every floating literal anywhere in the header (MF tables, thresholds, gains, band) is written
-  // in the canonical max_digits10 form and is a number of the JSON inputs, bit for bit.
+  // in the canonical max_digits10 form and is a number of the JSON inputs, bit for bit, or (the
+  // reciprocals checked above) 1.0 / such a number.
   std::set<std::uint64_t> json_values = {Bits(0.0)};  // 0.0: a Gaussian's unused shape slot
+  std::set<std::uint64_t> reciprocals;
   const auto collect = [&](const auto& self, const nlohmann::json& j) -> void {
-    if (j.is_number()) json_values.insert(Bits(j.get<double>()));
+    if (j.is_number()) {
+      json_values.insert(Bits(j.get<double>()));
+      if (j.get<double>() != 0.0) reciprocals.insert(Bits(1.0 / j.get<double>()));
+    }
     if (j.is_structured()) {
       for (const auto& child : j) self(self, child);
     }
@@ -373,7 +391,8 @@ TEST_F(EmitterTest, EveryDoubleLiteralIsTheJsonValueBitForBit) {
     std::string expect = canonical;
     if (expect.find_first_of(".e") == std::string::npos) expect += ".0";
     EXPECT_EQ(token, expect) << "not printed with max_digits10";
-    EXPECT_EQ(json_values.count(Bits(v)), 1u) << token << " is no number of the JSON inputs";
+    EXPECT_TRUE(json_values.count(Bits(v)) + reciprocals.count(Bits(v)) > 0)
+        << token << " is no number of the JSON inputs nor the reciprocal of one";
     ++literals;
   }
   EXPECT_GT(literals, compared);  // the parameters and the band are in too
@@ -473,6 +492,32 @@ TEST_F(EmitterTest, GridModelsEmitMfCountsBellKindsAndTheirCapacity) {
                       std::to_string(max_inputs) + ", " + std::to_string(max_inputs + 3) + ", 6, " +
                       std::to_string(max_lag) + ">;"),
             std::string::npos);
+  // A bell MF keeps its observer off the fast path (each of these has one): no reciprocals.
+  // Every table names its x_ij.
+  EXPECT_EQ(text.find("InvWidths"), std::string::npos);
+  EXPECT_NE(text.find("kX12Regressors, -10.0, 70.0,\n    1u, 2u, {nullptr, nullptr}};"),
+            std::string::npos);
+  EXPECT_NE(text.find("kX23Regressors, -10.0, 70.0,\n    2u, 3u, {nullptr, nullptr}};"),
+            std::string::npos);
+}
+
+// A width whose reciprocal a float cannot hold (1 / 1e-39 > FLT_MAX) keeps the float build of
+// that observer on the plain path; the double build, and the other observers, keep theirs.
+TEST_F(EmitterTest, ReciprocalsAFloatCannotHoldAreLeftOut) {
+  std::array<AnfisModel, 6> models = CopyModels(set_);
+  MembershipFunction mf = models[runtime::kX31].mf(1, 0);
+  mf.width = 1e-39;
+  models[runtime::kX31].set_mf(1, 0, mf);
+  const FdiObserverSet narrow = FromModels(std::move(models), config_);
+  const std::string d = FileText(EmitFdi(narrow, config_), "fdi_tables.h");
+  EXPECT_NE(d.find("2u, 1u, {kX21InvScales, kX21InvWidths}};"), std::string::npos);
+  EXPECT_NE(d.find("3u, 1u, {kX31InvScales, kX31InvWidths}};"), std::string::npos);
+  EmitOptions options;
+  options.scalar = Scalar::kFloat;
+  const std::string f = FileText(EmitFdi(narrow, config_, options), "fdi_tables.h");
+  EXPECT_NE(f.find("2u, 1u, {kX21InvScales, kX21InvWidths}};"), std::string::npos);
+  EXPECT_NE(f.find("3u, 1u, {nullptr, nullptr}};"), std::string::npos);
+  EXPECT_EQ(f.find("kX31InvWidths"), std::string::npos);
 }
 
 TEST(EmitOptions, RejectsNamespacesThatAreNotCxxNamespaceNames) {

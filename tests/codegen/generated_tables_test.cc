@@ -76,6 +76,19 @@ void ExpectTableIs(const ObserverTable<T>& generated, const ObserverTable<double
   }
   EXPECT_EQ(generated.band_min, static_cast<T>(host.band_min));
   EXPECT_EQ(generated.band_max, static_cast<T>(host.band_max));
+  // Which x_ij (1-based), and the fast path's reciprocals: the interpreter's doubles (or their
+  // nearest floats), so that generated double code and the interpreter evaluate bit for bit alike.
+  EXPECT_EQ(generated.state, runtime::ObserverSlotState(slot) + 1);
+  EXPECT_EQ(generated.sensor, runtime::ObserverSlotSensor(slot) + 1);
+  EXPECT_EQ(generated.state, host.state);
+  EXPECT_EQ(generated.sensor, host.sensor);
+  ASSERT_NE(host.reciprocals.inv_scales, nullptr);
+  ASSERT_NE(generated.reciprocals.inv_scales, nullptr);
+  ASSERT_NE(generated.reciprocals.inv_widths, nullptr);
+  ExpectEqualBits(generated.reciprocals.inv_scales, cast(host.reciprocals.inv_scales, n).data(), n,
+                  "inv_scales", slot);
+  ExpectEqualBits(generated.reciprocals.inv_widths, cast(host.reciprocals.inv_widths, mfs).data(),
+                  mfs, "inv_widths", slot);
 }
 
 TEST(GeneratedTables, DoubleTablesAreTheJsonModelsBitForBit) {
@@ -262,7 +275,7 @@ TEST(GeneratedTables, CapacityIsTheLargestObserverAndEveryTableFits) {
 #define ANFIS_OBSERVER_BYTES(ns, id)                                                   \
   (sizeof(ns::id##MfKinds) + sizeof(ns::id##MfParams) + sizeof(ns::id##Offsets) +      \
    sizeof(ns::id##Scales) + sizeof(ns::id##Consequents) + sizeof(ns::id##Regressors) + \
-   sizeof(ns::id))
+   sizeof(ns::id##InvScales) + sizeof(ns::id##InvWidths) + sizeof(ns::id))
 #define ANFIS_FDI_BYTES(ns)                                          \
   (ANFIS_OBSERVER_BYTES(ns, kX12) + ANFIS_OBSERVER_BYTES(ns, kX13) + \
    ANFIS_OBSERVER_BYTES(ns, kX21) + ANFIS_OBSERVER_BYTES(ns, kX23) + \

@@ -74,6 +74,7 @@ void ExpectSameConfig(const FdiConfig& a, const FdiConfig& b) {
   EXPECT_EQ(p.mmo_elimination, q.mmo_elimination);
   EXPECT_EQ(p.c_min_move_pct, q.c_min_move_pct);
   EXPECT_EQ(p.c_min_control_error_cm, q.c_min_control_error_cm);
+  EXPECT_EQ(p.mmo_separation_cm, q.mmo_separation_cm);
   EXPECT_EQ(p.fu_mode, q.fu_mode);
   EXPECT_EQ(p.exclusive, q.exclusive);
   EXPECT_EQ(p.live_zero_enabled, q.live_zero_enabled);
@@ -127,6 +128,7 @@ TEST(FdiConfigTest, NonDefaultConfigRoundTrips) {
   p.mmo_elimination = !p.mmo_elimination;
   p.c_min_move_pct = 100.0 / 3.0;
   p.c_min_control_error_cm = 0.1 + 0.7;
+  p.mmo_separation_cm = 0.3 - 0.1;
   p.mmo_rewind_samples = static_cast<std::uint32_t>(kFdiMaxRewindSamples);
   p.live_zero_enabled = false;
   p.live_zero.live_zero_ma = 4.0;
@@ -227,6 +229,10 @@ TEST(FdiConfigTest, BadInputNamesTheJsonPointer) {
       {"negative C control error",
        [](ordered_json* j) { (*j)["mmo"]["c_min_control_error_cm"] = -1; },
        "/mmo/c_min_control_error_cm", ">= 0"},
+      {"negative separation", [](ordered_json* j) { (*j)["mmo"]["separation_cm"] = -0.1; },
+       "/mmo/separation_cm", ">= 0"},
+      {"separation not a number", [](ordered_json* j) { (*j)["mmo"]["separation_cm"] = "wide"; },
+       "/mmo/separation_cm", "number"},
       {"detection function",
        [](ordered_json* j) { (*j)["actuator_detection"]["function"] = "eta_b"; },
        "/actuator_detection/function", "eta_b"},

@@ -1,7 +1,8 @@
 // The firmware dedicated observer (runtime/dedicated_observer.h): bit-level agreement with the host
 // free run (anfis::EvaluateObserver) on the six committed observers and two rig logs, float
-// accuracy, hand-computed recurrences, band clamping, non-finite and huge inputs, Bind's checks,
-// zero heap use and copies of a running observer.
+// accuracy, the same for tables with the fast path's reciprocals (runtime/sugeno_fast.h),
+// hand-computed recurrences, band clamping, non-finite and huge inputs, Bind's checks (the
+// reciprocals included), zero heap use and copies of a running observer.
 #include "anfis/runtime/dedicated_observer.h"
 
 #include <gtest/gtest.h>
@@ -96,9 +97,11 @@ ObserverSignal SignalOf(const std::string& name) {
 
 // A committed observer with its table in scalar T: double points into the AnfisModel's own
 // arrays (the zero-copy View()), float into rounded copies, as generated float code would hold.
+// `fast` adds the reciprocals of runtime/sugeno_fast.h (float: the nearest floats of the double
+// ones, as the emitter prints them), so that Step runs SugenoEvaluateFast.
 template <typename T>
 struct CommittedObserver {
-  explicit CommittedObserver(const std::string& name)
+  explicit CommittedObserver(const std::string& name, bool fast = false)
       : model(LoadModel(std::string(ANFIS_SOURCE_DIR) + "/models/observers/" + name + ".json")) {
     for (const ModelInput& in : model.inputs()) {
       regressors.push_back({SignalOf(in.signal), static_cast<std::uint32_t>(in.lag)});
@@ -117,11 +120,20 @@ struct CommittedObserver {
     table.regressors = regressors.data();
     table.band_min = T(-10);
     table.band_max = T(70);
+    if (fast) {
+      std::vector<double> inv_scales(v.num_inputs), inv_widths(model.num_mfs());
+      EXPECT_TRUE(ComputeSugenoReciprocals(v, inv_scales.data(), inv_widths.data()));
+      reciprocals = copy(inv_scales.data(), inv_scales.size());
+      const std::vector<T> w = copy(inv_widths.data(), inv_widths.size());
+      reciprocals.insert(reciprocals.end(), w.begin(), w.end());
+      table.reciprocals = {reciprocals.data(), reciprocals.data() + v.num_inputs};
+    }
   }
   AnfisModel model;
   std::vector<ObserverRegressorRef> regressors;
   std::size_t max_lag = 0;
   std::vector<T> params, offsets, scales, consequents;
+  std::vector<T> reciprocals;  // fast: [n] 1 / scale, then [num_mfs] 1 / sigma
   ObserverTable<T> table{};
 };
 
@@ -210,6 +222,90 @@ TEST(DedicatedObserver, FloatTablesTrackTheDoubleReference) {
   }
   std::printf("worst float free-run error: %.3g cm\n", worst);
   RecordProperty("worst_float_error_cm", std::to_string(worst));
+}
+
+// The fast path (reciprocals in the table) over whole rig logs: the recurrence feeds every
+// rounding difference back through the self input, and the free run still stays within 1e-12 cm
+// of the host reference in double (the bound of the plain path above), 1e-3 cm in float.
+TEST(DedicatedObserver, FastTablesTrackTheHostFreeRun) {
+  double worst = 0.0, worst_float = 0.0;
+  for (const char* log_name : kLogs) {
+    const Log log = ReadRigLog(log_name);
+    for (const char* name : kModels) {
+      const CommittedObserver<double> obs(name, true);
+      const CommittedObserver<float> obs_f(name, true);
+      ASSERT_NE(obs.table.reciprocals.inv_widths, nullptr);
+      const ObserverEvalResult ref = EvaluateObserver(obs.model, log, log_name);
+      std::size_t not_ok = 0, not_ok_f = 0;
+      const std::vector<double> run = FirmwareFreeRun(obs, log, &not_ok);
+      const std::vector<double> run_f = FirmwareFreeRun(obs_f, log, &not_ok_f);
+      EXPECT_EQ(not_ok, 0u) << name << " on " << log_name;
+      EXPECT_EQ(not_ok_f, 0u) << name << " on " << log_name;
+      double max_diff = 0.0, max_diff_f = 0.0;
+      for (std::size_t k = 0; k < log.rows(); ++k) {
+        max_diff = std::fmax(max_diff, std::fabs(run[k] - ref.free_run[k]));
+        max_diff_f = std::fmax(max_diff_f, std::fabs(run_f[k] - ref.free_run[k]));
+      }
+      EXPECT_LE(max_diff, 1e-12) << name << " on " << log_name;
+      EXPECT_LE(max_diff_f, 1e-3) << name << " on " << log_name;
+      worst = std::fmax(worst, max_diff);
+      worst_float = std::fmax(worst_float, max_diff_f);
+    }
+  }
+  std::printf(
+      "fast path: worst |firmware - host| free-run difference %.3g cm (double), %.3g cm "
+      "(float)\n",
+      worst, worst_float);
+  RecordProperty("worst_fast_double_difference_cm", std::to_string(worst));
+}
+
+// Bind takes reciprocals only when they are the model's: both arrays, every MF Gaussian, every
+// entry the reciprocal of its scale or width. Anything else would evaluate another model.
+TEST(DedicatedObserver, BindChecksTheReciprocals) {
+  auto binds = [](auto edit) {
+    CommittedObserver<double> obs("x32", true);
+    edit(&obs);
+    DedicatedObserver<double, FdiCapacity> o;
+    const bool bound = o.Bind(&obs.table);
+    EXPECT_EQ(bound, (ObserverTableFits<double, FdiCapacity>(obs.table)));
+    return bound;
+  };
+  using C = CommittedObserver<double>;
+  EXPECT_TRUE(binds([](C*) {}));
+  EXPECT_TRUE(binds([](C* c) { c->table.reciprocals = {nullptr, nullptr}; }));  // plain path
+  EXPECT_FALSE(binds([](C* c) { c->table.reciprocals.inv_scales = nullptr; }));
+  EXPECT_FALSE(binds([](C* c) { c->table.reciprocals.inv_widths = nullptr; }));
+  EXPECT_FALSE(binds([](C* c) { c->reciprocals[0] *= 2; }));      // 1 / scale of another model
+  EXPECT_FALSE(binds([](C* c) { c->reciprocals[9] *= 1.001; }));  // 1 / sigma
+  EXPECT_FALSE(binds([](C* c) { c->reciprocals[9] = -c->reciprocals[9]; }));
+  // A bell MF has no place on the fast path; the same table without reciprocals binds.
+  std::vector<MembershipKind> kinds;
+  std::vector<double> params;
+  const auto bell = [&](C* c) {
+    const SugenoView<double> v = c->model.View();
+    kinds.assign(v.mf_kinds, v.mf_kinds + c->model.num_mfs());
+    params.assign(v.mf_params, v.mf_params + c->model.num_mfs() * kMembershipParamStride);
+    kinds[3] = MembershipKind::kGeneralizedBell;
+    params[3 * kMembershipParamStride + kMfShape] = 2.0;
+    c->table.model.mf_kinds = kinds.data();
+    c->table.model.mf_params = params.data();
+  };
+  EXPECT_FALSE(binds(bell));
+  EXPECT_TRUE(binds([&](C* c) {
+    bell(c);
+    c->table.reciprocals = {nullptr, nullptr};
+  }));
+}
+
+TEST(DedicatedObserver, TablesSayWhichObserverTheyAre) {
+  ObserverTable<double> t{};
+  EXPECT_FALSE(ObserverTableIsFor(t, 2, 1));  // 0: not said
+  t.state = 2;
+  t.sensor = 1;
+  EXPECT_TRUE(ObserverTableIsFor(t, 2, 1));  // x21
+  EXPECT_FALSE(ObserverTableIsFor(t, 3, 1));
+  EXPECT_FALSE(ObserverTableIsFor(t, 2, 3));
+  EXPECT_FALSE(ObserverTableIsFor(t, 1, 2));  // x12: the transpose is another observer
 }
 
 // A hand-written observer over plain arrays: scatter rules, scaling the identity (z = x).
@@ -397,8 +493,9 @@ TEST(DedicatedObserver, NonFiniteSignalsHoldTheEstimateAndRecover) {
 
 // Random signals in random signs: 10^[-3, log10(limit)], [0, 100] or exactly the limit.
 template <typename T>
-void ExpectFiniteInsideTheBand(const char* model_name, double limit, std::uint64_t seed) {
-  const CommittedObserver<T> committed(model_name);
+void ExpectFiniteInsideTheBand(const char* model_name, double limit, std::uint64_t seed,
+                               bool fast) {
+  const CommittedObserver<T> committed(model_name, fast);
   DedicatedObserver<T, FdiCapacity> obs;
   ASSERT_TRUE(obs.Bind(&committed.table));
   Random rng(seed);
@@ -424,15 +521,18 @@ void ExpectFiniteInsideTheBand(const char* model_name, double limit, std::uint64
     ASSERT_LE(y, T(70)) << k;
     ASSERT_EQ(y, obs.estimate());
   }
-  std::printf("%s (%s): %ld of 100000 random samples saturated\n", model_name,
-              sizeof(T) == sizeof(double) ? "double" : "float", saturated);
+  std::printf("%s (%s, %s): %ld of 100000 random samples saturated\n", model_name,
+              sizeof(T) == sizeof(double) ? "double" : "float", fast ? "fast" : "plain", saturated);
 }
 
 TEST(DedicatedObserver, HugeFiniteInputsGiveFiniteEstimatesInsideTheBand) {
-  ExpectFiniteInsideTheBand<double>("x23", 1e300, 31);
-  ExpectFiniteInsideTheBand<double>("x12", 1e300, 32);
-  ExpectFiniteInsideTheBand<float>("x23", 1e38, 33);
-  ExpectFiniteInsideTheBand<float>("x31", 1e38, 34);
+  for (const bool fast : {false, true}) {
+    SCOPED_TRACE(fast ? "fast path" : "plain path");
+    ExpectFiniteInsideTheBand<double>("x23", 1e300, 31, fast);
+    ExpectFiniteInsideTheBand<double>("x12", 1e300, 32, fast);
+    ExpectFiniteInsideTheBand<float>("x23", 1e38, 33, fast);
+    ExpectFiniteInsideTheBand<float>("x31", 1e38, 34, fast);
+  }
 }
 
 template <typename Capacity>

@@ -233,19 +233,38 @@ TEST(FdiSystemInitTest, RefusesAnObserverInTheWrongSlot) {
   }
 }
 
-// BUG (runtime/fdi_system.h, FdiInitStatus::kBadObserver and ObserverFitsSlot): the status is
-// documented to cover an observer of the "wrong slot/state", but only the sensor a table reads
-// is checked. x31 (state h3 from sensor h1) in slot x21 (state h2 from sensor h1) reads the
-// slot's sensor and is accepted, so eq. (17) would compare an estimate of h3 with h2. The table
-// does not say which state it estimates; the host set checks /output (fdi_observers.cc), generated
-// code is trusted. Fix: add the estimated state (or output signal) to ObserverTable, fill it in
-// FdiObserverSet and codegen, and compare it with ObserverSlotState(slot) in ObserverFitsSlot (or
-// narrow the comment to "wrong sensor").
-TEST(FdiSystemInitTest, DISABLED_RefusesAnObserverOfAnotherState) {
+// The slot fixes the state too: x31 (h3 from sensor h1) reads slot x21's sensor, but estimates
+// another level, so eq. (17) would compare an estimate of h3 with h2. The table says which x_ij
+// it is (ObserverTable::state, ::sensor, 1-based), and Init compares that with the slot.
+TEST(FdiSystemInitTest, RefusesAnObserverOfAnotherState) {
   FdiTables<double> t = TheFdi().Tables();
   t.observers[runtime::kX21] = &TheFdi().set.table(runtime::kX31);
   auto fdi = std::make_unique<HostFdiSystem>();
   EXPECT_EQ(InitWith(t, fdi.get()), FdiInitStatus::kBadObserver);
+  ExpectInert(fdi.get());
+  // The same table declared as x21 (a table that lies) passes the slot checks: Init relies on
+  // what the table says, and every table says it (the set, the emitter).
+  runtime::ObserverTable<double> relabelled = TheFdi().set.table(runtime::kX31);
+  EXPECT_EQ(relabelled.state, 3);
+  EXPECT_EQ(relabelled.sensor, 1);
+  relabelled.state = 2;
+  t.observers[runtime::kX21] = &relabelled;
+  EXPECT_EQ(InitWith(t, fdi.get()), FdiInitStatus::kOk);
+  // A table that does not say which observer it is (state and sensor 0) fits no slot.
+  for (std::size_t slot = 0; slot < runtime::kNumObserverSlots; ++slot) {
+    SCOPED_TRACE(FdiObserverNames()[slot]);
+    runtime::ObserverTable<double> unnamed = TheFdi().set.table(slot);
+    EXPECT_EQ(unnamed.state, runtime::ObserverSlotState(slot) + 1);
+    EXPECT_EQ(unnamed.sensor, runtime::ObserverSlotSensor(slot) + 1);
+    unnamed.state = 0;
+    unnamed.sensor = 0;
+    FdiTables<double> u = TheFdi().Tables();
+    u.observers[slot] = &unnamed;
+    EXPECT_EQ(InitWith(u, fdi.get()), FdiInitStatus::kBadObserver);
+    ExpectInert(fdi.get());
+    unnamed.sensor = static_cast<std::uint8_t>(runtime::ObserverSlotSensor(slot) + 1);
+    EXPECT_EQ(InitWith(u, fdi.get()), FdiInitStatus::kBadObserver);  // the sensor alone
+  }
 }
 
 // u[k] is computed from the estimates of sample k: an observer reading u1[k] or u2[k] would be
@@ -620,6 +639,81 @@ TEST(FdiSystemLoopTest, DisturbanceReArmsBeforeALaterFault) {
   EXPECT_LT(k_again, SampleAt(run.summary.alarm_s));
 }
 
+// ---- Identification by separation (mmo_separation_cm): A or B is identified as soon as every
+// other model is that much worse, before the others cross their thresholds of eq. (22). C keeps
+// the thresholds (a tank-1 drain that opens while u1 moves looks like a valve frozen then).
+TEST(FdiSystemLoopTest, SeparationIdentifiesTheExtremesEarlier) {
+  ASSERT_GT(TheFdi().config.params.mmo_separation_cm, 0.0);
+  const Edit no_separation = [](FdiParameters<double>* p) { p->mmo_separation_cm = 0; };
+  for (const FaultCase& f : kFaults) {
+    SCOPED_TRACE(f.scenario);
+    const LoopRun with = RunLoop(FdiScenario(f.scenario));
+    const LoopRun without = RunLoop(FdiScenario(f.scenario), no_separation);
+    EXPECT_EQ(with.summary.alarm, f.alarm);
+    EXPECT_EQ(without.summary.alarm, f.alarm);
+    EXPECT_EQ(with.summary.detection_s, without.summary.detection_s);  // F_ACT is not touched
+    if (f.alarm == ActuatorFault::kStuckAtMinimum || f.alarm == ActuatorFault::kStuckAtMaximum) {
+      // Measured: 5 s and 4 s earlier; the identification comes at F_ACT itself.
+      EXPECT_LE(with.summary.alarm_s + 3, without.summary.alarm_s);
+      const std::size_t k_identified = with.First(
+          [](const FdiOutput<double>& o) { return o.candidate != ActuatorFault::kNone; });
+      EXPECT_LE(static_cast<double>(k_identified), with.summary.detection_s + 1);
+    } else {
+      EXPECT_EQ(with.summary.alarm_s, without.summary.alarm_s);
+    }
+  }
+}
+
+// A drain in tank 1 compensated by the loop for 14 min keeps F_ACT set (the detection function
+// stays above its threshold, so it never re-arms) while the frozen-input copy C explains the
+// levels; a set point step then opens a control error at once. The C condition measures that
+// error against the set point in force at the onset, so the step alone does not make C (with
+// the current set point this scenario raised a false "stuck at last position" 2 s after the
+// step, for five noise seeds out of five).
+TEST(FdiSystemLoopTest, SetPointStepDuringACompensatedDrainRaisesNoAlarm) {
+  plant::Scenario s = FdiScenario("no-fault");
+  s.duration_s = 1800;
+  s.control.set_points = {{0, 20}, {1140, 22}};
+  plant::ScenarioEvent open = Event(300, plant::EventType::kDrain);
+  open.index = 0;
+  open.on = true;
+  plant::ScenarioEvent close = Event(1200, plant::EventType::kDrain);
+  close.index = 0;
+  close.on = false;
+  s.events = {open, close};
+  for (const std::uint64_t seed : {4101u, 4102u, 4103u}) {
+    SCOPED_TRACE(seed);
+    s.sim.seed = seed;
+    const LoopRun run = RunLoop(s);
+    // The situation arose: the MMOs were running, C unrejected by the move, at the step.
+    ASSERT_TRUE(run.out[1139].f_act);
+    ASSERT_TRUE(run.out[1140].mmo_active);
+    EXPECT_EQ(run.summary.alarm, ActuatorFault::kNone)
+        << plant::ActuatorFaultName(run.summary.alarm) << " at " << run.summary.alarm_s;
+    EXPECT_EQ(run.summary.sensor_alarm, -1);
+  }
+}
+
+// The limit of an FDI that sees only the levels and u1: a tank-1 drain that opens with a set
+// point step makes the loop raise u1 while the drain takes the extra inflow away, which is what a
+// valve stuck at that moment looks like. This pins the known false alarm (docs/fdi.md): if the
+// logic ever tells the two apart, the documentation must change with it.
+TEST(FdiSystemLoopTest, DrainAtASetPointStepLooksLikeAStuckValve) {
+  plant::Scenario s = FdiScenario("no-fault");
+  s.duration_s = 900;
+  s.control.set_points = {{0, 19}, {300, 22}};
+  plant::ScenarioEvent open = Event(300, plant::EventType::kDrain);
+  open.index = 0;
+  open.on = true;
+  s.events = {open};
+  s.sim.seed = 4201;
+  const LoopRun run = RunLoop(s);
+  EXPECT_EQ(run.summary.alarm, ActuatorFault::kStuckAtLastPosition)
+      << plant::ActuatorFaultName(run.summary.alarm);
+  EXPECT_GT(run.summary.alarm_s, 300);
+  EXPECT_LT(run.summary.alarm_s, 360);
+}
+
 // ---- Zero heap and finite outputs.
 FdiInput<double> RandomInput(Random* rng, bool huge) {
   auto value = [&](double lo, double hi) {
@@ -753,6 +847,8 @@ struct FloatFdi {
       o->table.regressors = src.regressors;
       o->table.band_min = float(src.band_min);
       o->table.band_max = float(src.band_max);
+      o->table.state = src.state;
+      o->table.sensor = src.sensor;
       tables.observers[s] = &o->table;
       observers.push_back(std::move(o));
     }
@@ -774,6 +870,7 @@ struct FloatFdi {
     q.mmo_elimination = p.mmo_elimination;
     q.c_min_move_pct = float(p.c_min_move_pct);
     q.c_min_control_error_cm = float(p.c_min_control_error_cm);
+    q.mmo_separation_cm = float(p.mmo_separation_cm);
     q.rearm_samples = p.rearm_samples;
     q.detection = p.detection;
     q.onset_fraction = float(p.onset_fraction);

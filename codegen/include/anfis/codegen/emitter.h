@@ -5,7 +5,10 @@
 // observers). All logic stays in runtime/, where it is tested.
 //
 // Files, named <prefix><name>:
-//   fdi_tables.h  the tables, `kFdiTables`, `Capacity`, `kRewindSamples` and `using Fdi = ...`
+//   fdi_tables.h  the tables, `kFdiTables`, `Capacity`, `kRewindSamples` and `using Fdi = ...`;
+//                 each observer table names its x_ij (state, sensor, 1-based) and, when the
+//                 interpreter's table has them and they hold in the scalar, the reciprocals of the
+//                 fast path (k<X>InvScales, k<X>InvWidths: runtime/sugeno_fast.h)
 //   fdi.cc        the explicit instantiation of the FdiSystem that the header declares `extern
 //                 template`: a firmware build compiles the whole runtime once, in this file, with
 //                 its own flags (cmake/AnfisGenerated.cmake: -Werror -fno-exceptions -fno-rtti),

@@ -5,9 +5,15 @@
 // logic the generated firmware runs, fed by the JSON models instead of constexpr tables.
 //
 // Checks (anfis::Error naming the model file and JSON pointer): an observer is missing, is not an
-// observer model, estimates the wrong level, reads a level other than its slot's sensor, reads u1
-// or u2 with lag 0 (not causal in closed loop), has a sample time other than the FDI's, or does not
-// fit HostFdiCapacity.
+// observer model, estimates the wrong level, reads no level or a level other than its slot's
+// sensor, reads u1 or u2 with lag 0 (not causal in closed loop), has a sample time other than the
+// FDI's, or does not fit HostFdiCapacity.
+//
+// Each table says which x_ij it is (ObserverTable::state from /output, ::sensor from the level the
+// model reads, both 1-based) and carries the reciprocals of the fast path (runtime/sugeno_fast.h:
+// 1.0 / scale per input, 1.0 / sigma per MF, computed by runtime::ComputeSugenoReciprocals) when
+// every MF is Gaussian; the emitter prints these very doubles, so generated double code and this
+// interpreter evaluate bit for bit the same.
 #pragma once
 
 #include <array>
@@ -61,6 +67,8 @@ class FdiObserverSet {
   std::array<std::unique_ptr<AnfisModel>, 6> models_;
   std::array<std::string, 6> sources_;
   std::array<std::unique_ptr<std::vector<runtime::ObserverRegressorRef>>, 6> regressors_;
+  // [num_inputs] 1 / scale, then [num_mfs] 1 / sigma; empty when the table has none.
+  std::array<std::unique_ptr<std::vector<double>>, 6> reciprocals_;
   std::array<std::unique_ptr<runtime::ObserverTable<double>>, 6> tables_;
 };
 

@@ -7,6 +7,10 @@
 // measured signals h1, h2, h3 (cm) and u1, u2 (%), where the "self" signal is its own estimate
 // (lag >= 1), and runs the one forward pass of runtime/sugeno.h (eqs. (10)-(15)):
 //   x^[k] = clamp(F(x[k]), band_min, band_max)          (cm)
+// A table with reciprocals (sugeno_fast.h: 1 / scale per input, 1 / sigma per Gaussian MF) runs
+// F as SugenoEvaluateFast, the same eqs. (10)-(15) without per-sample divisions; one without
+// them (e.g. bell MFs) runs SugenoEvaluate. Bind checks that the reciprocals are those of the
+// model, so the fast path keeps every guarantee below.
 // This is the free run of the host reference anfis::EvaluateObserver (core/observer_eval.h): Push
 // the first L = max lag samples with a sensor reading as the estimate, then Step. The host stops
 // at a divergence; the firmware cannot, so it clamps to the band (kSaturated) instead.
@@ -32,6 +36,7 @@
 
 #include "anfis/runtime/scalar_math.h"
 #include "anfis/runtime/sugeno.h"
+#include "anfis/runtime/sugeno_fast.h"
 
 namespace anfis::runtime {
 
@@ -53,13 +58,25 @@ struct ObserverRegressorRef {
 };
 
 // Constant data of one observer: generated code writes these as constexpr tables.
+// `state` and `sensor` say which x_ij the table is, 1-based as in the paper's names: x21 (the
+// level of tank 2 estimated from sensor 1) has state 2 and sensor 1; 0 means "not said". The
+// observer itself does not read them; FdiSystem::Init refuses a table in a slot of another x_ij.
 template <typename T>
 struct ObserverTable {
   SugenoView<T> model;                     // the trained ANFIS (sugeno.h)
   const ObserverRegressorRef* regressors;  // [model.num_inputs], in model input order
   T band_min;                              // plausible estimate band, cm (e.g. -10 and 70)
   T band_max;
+  std::uint8_t state;                // i of x_ij: the tank whose level is estimated, 1 ... 3
+  std::uint8_t sensor;               // j of x_ij: the level sensor read, 1 ... 3
+  SugenoReciprocals<T> reciprocals;  // optional fast path; {nullptr, nullptr}: SugenoEvaluate
 };
+
+// True when `table` says it is x_ij for i = state, j = sensor (1-based).
+template <typename T>
+constexpr bool ObserverTableIsFor(const ObserverTable<T>& table, int state, int sensor) {
+  return static_cast<int>(table.state) == state && static_cast<int>(table.sensor) == sensor;
+}
 
 // Compile-time storage bounds shared by every observer of one FDI build.
 template <std::size_t MaxInputs, std::size_t MaxMfs, std::size_t MaxRules, std::size_t MaxLag>
@@ -84,8 +101,9 @@ constexpr std::size_t ObserverWorkspaceSize() {
 }
 
 // True when `table` can run in a DedicatedObserver<T, Capacity>: non-null pointers, sizes within
-// the capacity, ValidateSugenoView ok, every lag <= kMaxLag, self lags >= 1, known signals, and a
-// finite band with band_min < band_max. Called once, at Bind.
+// the capacity, ValidateSugenoView ok, every lag <= kMaxLag, self lags >= 1, known signals, a
+// finite band with band_min < band_max, and reciprocals either absent (both null) or
+// SugenoReciprocalsMatch. Called once, at Bind.
 template <typename T, typename Capacity>
 bool ObserverTableFits(const ObserverTable<T>& table) {
   const SugenoView<T>& model = table.model;
@@ -107,6 +125,11 @@ bool ObserverTableFits(const ObserverTable<T>& table) {
     } else if (static_cast<std::size_t>(ref.signal) >= kNumObserverSignals) {
       return false;
     }
+  }
+  const SugenoReciprocals<T>& rec = table.reciprocals;
+  if ((rec.inv_scales != nullptr || rec.inv_widths != nullptr) &&
+      !SugenoReciprocalsMatch(model, rec)) {
+    return false;
   }
   return IsFinite(table.band_min) && IsFinite(table.band_max) && table.band_min < table.band_max;
 }
@@ -155,7 +178,8 @@ class DedicatedObserver {
     T x[Capacity::kMaxInputs];
     for (std::size_t i = 0; i < model.num_inputs; ++i) {
       const ObserverRegressorRef& ref = table_->regressors[i];
-      const std::size_t slot = (head_ + kHistory - ref.lag) % kHistory;
+      // lag <= kMaxLag < kHistory (Bind), so one wrap at most: no division per regressor.
+      const std::size_t slot = head_ >= ref.lag ? head_ - ref.lag : head_ + kHistory - ref.lag;
       x[i] = ref.signal == ObserverSignal::kSelf
                  ? estimates_[slot]
                  : signals_[slot][static_cast<std::size_t>(ref.signal)];
@@ -163,7 +187,11 @@ class DedicatedObserver {
     T workspace[ObserverWorkspaceSize<T, Capacity>()];
     T y = estimates_[head_];
     ObserverStatus status = ObserverStatus::kOk;
-    if (SugenoEvaluate(model, x, workspace, &y) != SugenoStatus::kOk) {
+    const SugenoStatus forward =
+        table_->reciprocals.inv_widths != nullptr
+            ? SugenoEvaluateFast(model, table_->reciprocals, x, workspace, &y)
+            : SugenoEvaluate(model, x, workspace, &y);
+    if (forward != SugenoStatus::kOk) {
       y = estimates_[head_];
       status = ObserverStatus::kHeld;
     } else if (y < table_->band_min || y > table_->band_max) {
@@ -212,7 +240,7 @@ class DedicatedObserver {
   // Advances the ring to a new sample holding `signals`; the first sample fills the whole ring.
   void Append(const T signals[kNumObserverSignals]) {
     const bool first = samples_ == 0;
-    head_ = first ? 0 : (head_ + 1) % kHistory;
+    head_ = first || head_ + 1 == kHistory ? 0 : head_ + 1;
     for (std::size_t c = 0; c < kNumObserverSignals; ++c) signals_[head_][c] = signals[c];
     if (first) {
       for (std::size_t s = 1; s < kHistory; ++s) {

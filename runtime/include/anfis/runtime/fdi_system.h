@@ -36,8 +36,13 @@
 // compensates (a drain in tank 1 looks like a valve stuck at its last position once the loop has
 // made up for it) is not, during the transient; and C is identified only once the command has
 // moved at least c_min_move_pct from the frozen value (the detectability condition) while h3 is
-// at least c_min_control_error_cm off its set point: a disturbance the loop has compensated
-// leaves h3 at its set point with the command elsewhere, the same levels as a stuck valve.
+// at least c_min_control_error_cm off the set point in force at the onset: a disturbance the loop
+// has compensated leaves h3 at its set point with the command elsewhere, the same levels as a
+// stuck valve (and a set point changed after the onset would fake the loop's failure to follow).
+// With mmo_separation_cm = S > 0, eq. (22)'s "b_Y = 1" for the other models Y of model X = A or B
+// is also met while f_Y >= f_X + S: X is identified as soon as it explains the measurement and
+// every other model explains it worse by S, not only once the others have crossed their
+// thresholds, which are sized for the worst error of a matching model and are reached late.
 //
 // Reconfiguration, eq. (24): when an actuator alarm is confirmed (and reconfiguration is enabled),
 // u1 stops (0 %), the interlock isolates CV1, and h3 passes to the u2 state feedback with integral
@@ -45,9 +50,9 @@
 // feedback take the mean of the failed state's two estimates instead of the failed measurement.
 //
 // Memory: fixed at compile time by Capacity (dedicated_observer.h) and MaxRewind; the object is
-// 21 observers plus a ring of MaxRewind + 1 samples. No heap, no exceptions, no I/O. Every output
-// is finite for every finite input (observers clamp to their band; controllers clamp to the valve
-// range).
+// 21 observers plus a ring of MaxRewind + 1 samples (with their h3 set points). No heap, no
+// exceptions, no I/O. Every output is finite for every finite input (observers clamp to their band;
+// controllers clamp to the valve range).
 #pragma once
 
 #include <cstddef>
@@ -94,7 +99,8 @@ struct FdiParameters {
   bool mmo_offset_correction;          // error functions relative to the replay start
   bool mmo_elimination;                // a model once above its threshold is out until re-arm
   T c_min_move_pct;                    // C needs |u1 - frozen u1| >= this (detectability), %
-  T c_min_control_error_cm;            // C needs |r - h3| >= this: the loop is not in control
+  T c_min_control_error_cm;            // C needs |r(onset) - h3| >= this: loop not in control
+  T mmo_separation_cm;                 // S: the others are out when S worse than X; 0 = off, cm
   std::uint32_t rearm_samples;         // re-arm after this long without alarm; 0 = never
   DetectionFunction detection;         // eq. (19) or the tank-1 residual
   T onset_fraction;                    // MMO replay starts where detection was < this x threshold
@@ -192,9 +198,9 @@ FdiOutput<To> ConvertFdiOutput(const FdiOutput<From>& o) {
 // Init() failures, for firmware start-up diagnostics.
 enum class FdiInitStatus : std::uint8_t {
   kOk = 0,
-  kBadObserver,    // null, does not fit Capacity, invalid, reads a level other than the
-                   // slot's sensor, or a u lag of 0 (the estimated state is not in the table:
-                   // the host loader checks it, core/fdi_observers.h)
+  kBadObserver,    // null, does not fit Capacity, invalid, declares another x_ij than the
+                   // slot's (ObserverTable::state/sensor), reads a level other than the slot's
+                   // sensor, or a u lag of 0
   kBadParameters,  // thresholds, MMO slots, rewind, controllers or levels invalid
 };
 
@@ -216,7 +222,13 @@ class FdiSystem {
     ring_head_ = 0;
     ring_count_ = 0;
     for (std::size_t s = 0; s < kNumObserverSlots; ++s) {
-      if (!ObserverFitsSlot(tables.observers[s], s) || !observers_[s].Bind(tables.observers[s])) {
+      // Slot kX21 takes x21 only: state 2 from sensor 1 (1-based in the table, 0-based here), so
+      // that eq. (17) compares every estimate with the level it estimates. The twins and MMO
+      // copies are copies of these observers and take no table of their own.
+      const ObserverTable<T>* table = tables.observers[s];
+      if (!ObserverFitsSlot(table, s) ||
+          !ObserverTableIsFor(*table, ObserverSlotState(s) + 1, ObserverSlotSensor(s) + 1) ||
+          !observers_[s].Bind(table)) {
         return FdiInitStatus::kBadObserver;
       }
     }
@@ -241,7 +253,7 @@ class FdiSystem {
       observers_[s].Push(sample, h_cm[ObserverSlotState(s)]);
     }
     for (int i = 0; i < 3; ++i) twins_[i] = observers_[params_.mmo_observer[i]];
-    StoreRing(sample);
+    StoreRing(sample, h_cm[2]);  // no set point yet: h3 at its steady state
     initialised_ = true;
     return FdiInitStatus::kOk;
   }
@@ -271,7 +283,7 @@ class FdiSystem {
     PatchRing(u1_seen, u2_seen);
     T sample[kNumObserverSignals];
     MakeSample(in.h_cm, u1_cmd_, u2_cmd_, sample);  // u slots provisional until the next sample
-    StoreRing(sample);
+    StoreRing(sample, in.h3_ref_cm);
     AdvanceTwins();
 
     // Dedicated observers and the sensor decision functions, eqs. (17)-(18).
@@ -339,10 +351,11 @@ class FdiSystem {
             if (mmo_rejected_[i][m]) out.mmo[i].identified[m] = false;
           }
         }
+        if (params_.mmo_separation_cm > T(0)) ApplySeparation(i, &out.mmo[i]);
         // A valve stuck where the loop holds it is indistinguishable from a disturbance the loop
         // compensates until the command has left the frozen value (docs/fdi.md).
         const T move = u1_seen - frozen_u1_[i];
-        const T control_error = in.h3_ref_cm - in.h_cm[2];
+        const T control_error = onset_ref_cm_ - in.h_cm[2];
         if (!(move >= params_.c_min_move_pct || -move >= params_.c_min_move_pct) ||
             !(control_error >= params_.c_min_control_error_cm ||
               -control_error >= params_.c_min_control_error_cm)) {
@@ -431,11 +444,32 @@ class FdiSystem {
     if (!p.u1_control.IsValid() || !p.u2_control.IsValid()) return false;
     if (!IsFinite(p.u2_held_pct)) return false;
     if (!IsFinite(p.c_min_move_pct) || !IsFinite(p.c_min_control_error_cm) ||
-        !IsFinite(p.onset_fraction)) {
+        !IsFinite(p.onset_fraction) || !IsFinite(p.mmo_separation_cm) ||
+        p.mmo_separation_cm < T(0)) {
       return false;
     }
     if (p.live_zero_enabled && !IsFinite(p.live_zero.live_zero_ma)) return false;
     return true;
+  }
+
+  // Identifies model A or B of MMO i when it explains the measurement (f_X <= Gamma_X, not
+  // eliminated) and every other model is out: above its threshold, eliminated, or worse than X by
+  // at least the separation. Two models within the separation stay ambiguous. Not for C: a tank-1
+  // drain opening while the loop moves u1 looks like a valve frozen at that moment for tens of
+  // seconds (C explains it better than U), so C keeps the thresholds (docs/fdi.md).
+  void ApplySeparation(int i, MmoDecision<T>* d) const {
+    if (!d->valid) return;
+    for (int x = kMmoModelA; x <= kMmoModelB; ++x) {
+      if (d->identified[x] || d->b[x] || mmo_rejected_[i][x]) continue;
+      bool others_out = true;
+      for (int y = 0; y < kMmoNumModels; ++y) {
+        if (y == x) continue;
+        const bool out =
+            d->b[y] || mmo_rejected_[i][y] || d->f[y] >= d->f[x] + params_.mmo_separation_cm;
+        others_out = others_out && out;
+      }
+      d->identified[x] = others_out;
+    }
   }
 
   // u1 of MMO model m: A 0 %, B 100 %, C frozen, U the actual signal.
@@ -459,9 +493,10 @@ class FdiSystem {
 
   // Ring of the last MaxRewind + 1 samples; ring_count_ saturates at MaxRewind + 1.
   static constexpr std::size_t kRing = MaxRewind + 1;
-  void StoreRing(const T sample[kNumObserverSignals]) {
+  void StoreRing(const T sample[kNumObserverSignals], T h3_ref_cm) {
     ring_head_ = (ring_head_ + 1) % kRing;
     for (std::size_t j = 0; j < kNumObserverSignals; ++j) ring_[ring_head_][j] = sample[j];
+    ring_ref_[ring_head_] = h3_ref_cm;
     if (ring_count_ < kRing) ++ring_count_;
   }
   void PatchRing(T u1, T u2) {
@@ -503,6 +538,7 @@ class FdiSystem {
         // No rewind: the copies start from the dedicated observer at k.
         const Observer& o = observers_[params_.mmo_observer[i]];
         frozen_u1_[i] = sample[static_cast<std::size_t>(ObserverSignal::kU1)];
+        onset_ref_cm_ = ring_ref_[ring_head_];
         mmo_offset_[i] = h_cm[ObserverSlotState(params_.mmo_observer[i])] - o.estimate();
         for (std::size_t m = 0; m < kNumMmoModels; ++m) mmo_[i][m] = o;
         continue;
@@ -519,6 +555,7 @@ class FdiSystem {
       }
       const T* start = RingAt(back0);
       frozen_u1_[i] = start[static_cast<std::size_t>(ObserverSignal::kU1)];
+      onset_ref_cm_ = ring_ref_[(ring_head_ + kRing - back0) % kRing];
       mmo_offset_[i] = start[ObserverSlotState(params_.mmo_observer[i])] - start_state.estimate();
       for (std::size_t m = 0; m < kNumMmoModels; ++m) {
         mmo_[i][m] = start_state;
@@ -566,6 +603,8 @@ class FdiSystem {
   std::uint32_t since_low_ = 0;               // samples since the detection function was quiet
   std::uint32_t since_loop_ok_ = 0;           // samples since the u1 loop current was alive
   T ring_[kRing][kNumObserverSignals] = {};
+  T ring_ref_[kRing] = {};  // h3 set point of each ring sample, cm
+  T onset_ref_cm_ = T(0);   // h3 set point at the replay start, cm
   std::size_t ring_head_ = 0;
   std::size_t ring_count_ = 0;
   ActuatorDetector<T> actuator_{};
