@@ -13,23 +13,8 @@
 
 namespace anfis::cli {
 
-// An FDI in the loop that owns its tables.
-class OwnedHostFdi : public plant::LoopFdi {
- public:
-  explicit OwnedHostFdi(const runtime::FdiTables<double>& tables)
-      : tables_(tables), inner_(&tables_) {}
-  bool Init(const double h_cm[3], double u1_pct, double u2_pct) override {
-    return inner_.Init(h_cm, u1_pct, u2_pct);
-  }
-  runtime::FdiOutput<double> Step(const runtime::FdiInput<double>& in) override {
-    return inner_.Step(in);
-  }
-  double u2_held_pct() const override { return inner_.u2_held_pct(); }
-
- private:
-  runtime::FdiTables<double> tables_;
-  plant::FdiInLoop<HostFdiSystem, double> inner_;
-};
+// The host interpreter in the loop, owning its tables.
+using OwnedHostFdi = plant::OwnedFdiInLoop<HostFdiSystem, double>;
 
 class HostFdiFactory : public plant::LoopFdiFactory, public plant::CalibrationFdiFactory {
  public:
@@ -37,9 +22,8 @@ class HostFdiFactory : public plant::LoopFdiFactory, public plant::CalibrationFd
       : set_(std::move(set)), config_(config) {}
   // Validation: the configuration, with or without the eq. (24) reconfiguration.
   std::unique_ptr<plant::LoopFdi> Make(bool reconfigure) const override {
-    runtime::FdiTables<double> t = set_.Tables(config_);
-    t.params.reconfigure_on_alarm = t.params.reconfigure_on_alarm && reconfigure;
-    return std::make_unique<OwnedHostFdi>(t);
+    return std::make_unique<OwnedHostFdi>(
+        plant::WithReconfiguration(set_.Tables(config_), reconfigure));
   }
   // Calibration: another configuration over the same observers.
   std::unique_ptr<plant::LoopFdi> Make(const FdiConfig& config) const override {

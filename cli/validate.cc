@@ -1,7 +1,8 @@
 // anfis validate: the FDI in closed loop with the simulated rig (plant/fdi_validation.h). Runs the
 // spec's scenarios with the runtime FDI interpreting the JSON models (the same templates the
 // generated code instantiates), prints the table against the paper, writes JUnit XML, CSV traces
-// and Figs. 12-15-style plots, and exits 1 when a pass criterion fails.
+// and Figs. 12-15-style plots, and exits 1 when a pass criterion fails. The campaign's random days
+// show their progress on stderr (redrawn on a terminal, sparse lines in CI, nothing with -q).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "anfis/core/fdi_observers.h"
 #include "anfis/core/log.h"
 #include "anfis/core/plot.h"
+#include "anfis/core/progress.h"
 #include "anfis/plant/fdi_validation.h"
 #include "host_fdi.h"
 #include "validate_command.h"
@@ -60,20 +62,26 @@ void Run(const ValidateArgs& a) {
   FdiObserverSet set = FdiObserverSet::Load(spec.models_dir, config.sample_time_s,
                                             config.band_min_cm, config.band_max_cm);
   const HostFdiFactory factory(std::move(set), config);
-  const plant::ValidationSummary sum = plant::RunValidation(
-      spec, static_cast<const plant::LoopFdiFactory&>(factory), a.quiet ? nullptr : &PrintLine);
+  std::unique_ptr<ProgressReporter> days_progress;
+  if (spec.random_days.count > 0) {
+    ProgressOptions o;
+    o.mode = DetectProgressMode(stderr, a.quiet);
+    o.unit = "day";
+    o.line_every = 5;
+    days_progress = std::make_unique<ProgressReporter>(
+        "random days", static_cast<size_t>(spec.random_days.count), o);
+  }
+  const plant::ValidationSummary sum =
+      plant::RunValidation(spec, static_cast<const plant::LoopFdiFactory&>(factory),
+                           a.quiet ? nullptr : &PrintLine, days_progress.get());
 
   std::printf("FDI closed-loop validation: %s (models %s, FDI %s)\n\n%s\n", a.spec.c_str(),
               spec.models_dir.c_str(), spec.fdi_path.c_str(), sum.Table().c_str());
-  for (const auto& r : sum.runs) {
-    for (const auto& f : r.failures) {
-      std::printf("FAIL %s: %s\n", r.with_reconfiguration.name.c_str(), f.c_str());
-    }
-  }
-  for (const auto& f : sum.campaign_failures)
-    std::printf("FAIL %s: %s\n", sum.campaign.name.c_str(), f.c_str());
-  std::printf("%s: %d failure(s), %.1f s\n", sum.passed ? "passed" : "FAILED", sum.failures,
+  for (const std::string& line : sum.FailureLines()) std::printf("%s\n", line.c_str());
+  std::printf("%s: %d failure(s), %.1f s", sum.passed ? "passed" : "FAILED", sum.failures,
               sum.time_s);
+  if (sum.random_days_run) std::printf(" (random days %.1f s)", sum.random_days.time_s);
+  std::printf("\n");
 
   if (!a.junit.empty()) WriteFileAtomically(a.junit, sum.JUnitXml("anfis.validate"));
   if (!a.report.empty()) {

@@ -92,7 +92,91 @@ std::vector<std::string> CheckRun(const ValidationRun& run, const FdiRunSummary&
   return f;
 }
 
+RandomDaysSpec ParseRandomDays(const JsonCursor& j, const Scenario& base) {
+  j.RequireObject();
+  j.RejectUnknownKeys({"count", "seed", "max_days_with_alarm"});
+  RandomDaysSpec r;
+  r.count = static_cast<int>(j["count"].IntegerInRange(1, 1000));
+  // Every day's seed (seed + count - 1) stays <= 2^53 - 1, exact as a JSON number, so that it
+  // can be quoted back as the seed of a one-day spec.
+  if (j.Has("seed")) {
+    r.seed = static_cast<std::uint64_t>(j["seed"].IntegerInRange(0, 9007199254740991LL - 1000));
+  }
+  r.max_days_with_alarm = static_cast<int>(j["max_days_with_alarm"].IntegerInRange(0, r.count));
+  r.day.duration_s = base.duration_s;
+  try {
+    (void)RandomFaultFreeDay(base, r.day, r.seed);  // the base must carry a random day
+  } catch (const Error& e) {
+    j.Fail("no random day on this campaign scenario: " + e.where() + ": " + e.what_only());
+  }
+  return r;
+}
+
+void RunRandomDays(const ValidationSpec& spec, const LoopFdiFactory& factory,
+                   ProgressReporter* progress, RandomDaysResult* out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const RandomDaysSpec& r = spec.random_days;
+  FdiRunOptions quiet = spec.run_options;
+  quiet.keep_trace = false;
+  out->days = r.count;
+  out->hours_per_day = r.day.duration_s / 3600.0;
+  out->max_days_with_alarm = r.max_days_with_alarm;
+  for (int i = 0; i < r.count; ++i) {
+    const std::uint64_t seed = r.seed + static_cast<std::uint64_t>(i);
+    const Scenario day = RandomFaultFreeDay(spec.campaign, r.day, seed);
+    auto fdi = factory.Make(true);
+    const FdiRunSummary s = RunFdiScenario(day, fdi.get(), quiet, nullptr);
+    if (s.alarm != ActuatorFault::kNone || s.sensor_alarm >= 0) {
+      out->alarms.push_back({seed, s.alarm, s.alarm_s, s.sensor_alarm, s.sensor_alarm_s});
+    }
+    if (s.overflowed) out->overflows.push_back(seed);
+    if (progress != nullptr) {
+      progress->Update(static_cast<std::size_t>(i + 1),
+                       std::to_string(out->alarms.size()) + " with an alarm");
+    }
+  }
+  if (static_cast<int>(out->alarms.size()) > r.max_days_with_alarm) {
+    out->failures.push_back(std::to_string(out->alarms.size()) + " of " + std::to_string(r.count) +
+                            " random days with an alarm, limit " +
+                            std::to_string(r.max_days_with_alarm));
+  }
+  for (std::uint64_t seed : out->overflows) {
+    out->failures.push_back("random day seed " + std::to_string(seed) + ": overflow");
+  }
+  if (progress != nullptr) {
+    progress->Finish(std::to_string(out->alarms.size()) + " with an alarm");
+  }
+  out->time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 }  // namespace
+
+std::string RandomDayAlarm::Brief() const {
+  std::string b = "seed " + std::to_string(seed) + ":";
+  if (alarm != ActuatorFault::kNone) {
+    b += std::string(" ") + ActuatorFaultName(alarm) + " at " + Fixed(alarm_s, 0) + " s";
+  }
+  if (sensor_alarm >= 0) {
+    b += std::string(alarm != ActuatorFault::kNone ? "," : "") + " sensor alarm " +
+         SensorName(sensor_alarm) + " at " + Fixed(sensor_alarm_s, 0) + " s";
+  }
+  return b;
+}
+
+std::string RandomDaysResult::Brief() const {
+  char hours[32];
+  std::snprintf(hours, sizeof hours, "%g", hours_per_day);
+  std::string b = "random days: " + std::to_string(days) + " x " + hours + " h, " +
+                  std::to_string(alarms.size()) + " with an alarm";
+  if (!alarms.empty()) {
+    b += " (";
+    for (std::size_t i = 0; i < alarms.size(); ++i) b += (i > 0 ? ", " : "") + alarms[i].Brief();
+    b += ")";
+  }
+  if (!overflows.empty()) b += ", " + std::to_string(overflows.size()) + " with an overflow";
+  return b + ", limit " + std::to_string(max_days_with_alarm) + ": " +
+         (failures.empty() ? "pass" : "FAIL");
+}
 
 ValidationSpec LoadValidationSpec(const std::string& path) {
   const JsonCursor root = JsonCursor::ParseFile(path);
@@ -149,7 +233,7 @@ ValidationSpec LoadValidationSpec(const std::string& path) {
   if (root.Has("false_alarm_campaign")) {
     const JsonCursor c = root["false_alarm_campaign"];
     c.RequireObject();
-    c.RejectUnknownKeys({"scenario", "min_hours"});
+    c.RejectUnknownKeys({"scenario", "min_hours", "random_days"});
     spec.campaign_path = c["scenario"].String();
     try {
       spec.campaign = LoadScenario(spec.campaign_path);
@@ -161,12 +245,14 @@ ValidationSpec LoadValidationSpec(const std::string& path) {
       c["scenario"].Fail("the campaign lasts " + Fixed(spec.campaign.duration_s / 3600.0, 2) +
                          " h, min_hours is " + Fixed(spec.campaign_min_hours, 2));
     }
+    if (c.Has("random_days")) spec.random_days = ParseRandomDays(c["random_days"], spec.campaign);
   }
   return spec;
 }
 
 ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory& factory,
-                                void (*progress)(const std::string& line)) {
+                                void (*progress)(const std::string& line),
+                                ProgressReporter* random_days_progress) {
   const auto t0 = std::chrono::steady_clock::now();
   ValidationSummary sum;
   for (const ValidationRun& run : spec.runs) {
@@ -208,10 +294,27 @@ ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory
       progress(spec.campaign.name + " (" + Fixed(sum.campaign_hours, 1) + " h fault-free): " +
                (sum.campaign_failures.empty() ? "pass" : "FAIL: " + sum.campaign_failures[0]));
     }
+    if (spec.random_days.count > 0) {
+      sum.random_days_run = true;
+      RunRandomDays(spec, factory, random_days_progress, &sum.random_days);
+      sum.failures += static_cast<int>(sum.random_days.failures.size());
+      if (progress != nullptr) progress(sum.random_days.Brief());
+    }
   }
   sum.passed = sum.failures == 0;
   sum.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
+}
+
+std::vector<std::string> ValidationSummary::FailureLines() const {
+  std::vector<std::string> lines;
+  for (const auto& r : runs) {
+    for (const auto& f : r.failures)
+      lines.push_back("FAIL " + r.with_reconfiguration.name + ": " + f);
+  }
+  for (const auto& f : campaign_failures) lines.push_back("FAIL " + campaign.name + ": " + f);
+  for (const auto& f : random_days.failures) lines.push_back("FAIL random-days: " + f);
+  return lines;
 }
 
 std::string ValidationSummary::Table() const {
@@ -249,14 +352,18 @@ std::string ValidationSummary::Table() const {
          "largest detection function " + Fixed(campaign.max_detection_fault_free, 4) + ": " +
          (campaign_failures.empty() ? "pass" : "FAIL: " + campaign_failures[0]) + "\n";
   }
+  if (random_days_run) {
+    t += "\n" + random_days.Brief() + "\n";
+  }
   return t;
 }
 
 std::string ValidationSummary::JUnitXml(const std::string& suite_name) const {
-  const size_t tests = runs.size() + (campaign_run ? 1 : 0);
+  const size_t tests = runs.size() + (campaign_run ? 1 : 0) + (random_days_run ? 1 : 0);
   int failed = 0;
   for (const auto& r : runs) failed += r.failures.empty() ? 0 : 1;
   if (campaign_run && !campaign_failures.empty()) ++failed;
+  if (random_days_run && !random_days.failures.empty()) ++failed;
   std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"" +
                   XmlEscape(suite_name) + "\" tests=\"" + std::to_string(tests) + "\" failures=\"" +
                   std::to_string(failed) + "\">\n";
@@ -272,6 +379,12 @@ std::string ValidationSummary::JUnitXml(const std::string& suite_name) const {
   };
   for (const auto& r : runs) add(r.with_reconfiguration.name, r.failures);
   if (campaign_run) add(campaign.name, campaign_failures);
+  if (random_days_run) {
+    // The failure message lists the days, so that CI names the seeds to reproduce.
+    std::vector<std::string> problems = random_days.failures;
+    if (!problems.empty()) problems.push_back(random_days.Brief());
+    add("random-days", problems);
+  }
   x += "</testsuite>\n";
   return x;
 }

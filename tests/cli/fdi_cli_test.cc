@@ -59,6 +59,7 @@ class FdiCliTest : public ::testing::Test {
 struct SpecShape {
   std::vector<std::string> run_names;
   bool campaign = false;
+  bool random_days = false;  // false_alarm_campaign.random_days: one more testcase and line
 };
 
 SpecShape ShapeOf(const std::string& spec_path) {
@@ -69,6 +70,7 @@ SpecShape ShapeOf(const std::string& spec_path) {
     s.run_names.push_back(scenario["name"]);
   }
   s.campaign = spec.contains("false_alarm_campaign");
+  s.random_days = s.campaign && spec["false_alarm_campaign"].contains("random_days");
   return s;
 }
 
@@ -99,8 +101,10 @@ TEST_F(FdiCliTest, ValidateWritesJUnitReportAndTracesAndExitsByItsVerdict) {
     EXPECT_NE(o.out.find("\nFAIL "), std::string::npos) << o.out;
   }
 
-  // One progress line per run and for the campaign, on stderr.
-  const std::size_t cases = shape.run_names.size() + (shape.campaign ? 1 : 0);
+  // One progress line per run, for the campaign and for its random days, on stderr (the random
+  // days' counter lines are labelled "random days", not "validate: ").
+  const std::size_t cases =
+      shape.run_names.size() + (shape.campaign ? 1 : 0) + (shape.random_days ? 1 : 0);
   EXPECT_EQ(Count(o.err, "validate: "), cases) << o.err;
 
   const std::string xml = ReadFile(Path("x.xml"));

@@ -28,6 +28,7 @@
 #include "anfis/core/json_cursor.h"
 #include "anfis/plant/fdi_calibration.h"
 #include "anfis/plant/fdi_validation.h"
+#include "scratch_dir_test.h"
 
 namespace anfis::plant {
 namespace {
@@ -36,30 +37,14 @@ namespace fs = std::filesystem;
 using runtime::ActuatorFault;
 
 // The host interpreter, owning its tables.
-class HostFdi : public LoopFdi {
- public:
-  explicit HostFdi(const runtime::FdiTables<double>& tables) : tables_(tables), inner_(&tables_) {}
-  bool Init(const double h_cm[3], double u1_pct, double u2_pct) override {
-    return inner_.Init(h_cm, u1_pct, u2_pct);
-  }
-  runtime::FdiOutput<double> Step(const runtime::FdiInput<double>& in) override {
-    return inner_.Step(in);
-  }
-  double u2_held_pct() const override { return inner_.u2_held_pct(); }
-
- private:
-  runtime::FdiTables<double> tables_;
-  FdiInLoop<HostFdiSystem, double> inner_;
-};
+using HostFdi = OwnedFdiInLoop<HostFdiSystem, double>;
 
 class HostFactory : public LoopFdiFactory, public CalibrationFdiFactory {
  public:
   HostFactory(const FdiObserverSet* set, FdiConfig config)
       : set_(set), config_(std::move(config)) {}
   std::unique_ptr<LoopFdi> Make(bool reconfigure) const override {
-    runtime::FdiTables<double> t = set_->Tables(config_);
-    t.params.reconfigure_on_alarm = t.params.reconfigure_on_alarm && reconfigure;
-    return std::make_unique<HostFdi>(t);
+    return std::make_unique<HostFdi>(WithReconfiguration(set_->Tables(config_), reconfigure));
   }
   std::unique_ptr<LoopFdi> Make(const FdiConfig& config) const override {
     return std::make_unique<HostFdi>(set_->Tables(config));
@@ -240,21 +225,9 @@ TEST(FdiLoopTest, AlarmNames) {
 }
 
 // ---- Validation specs.
-class SpecTest : public ::testing::Test {
+class SpecTest : public ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("anfis_fdi_spec_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const nlohmann::ordered_json& j) {
-    const std::string path = (dir_ / name).string();
-    WriteFileAtomically(path, j.dump(2));
-    return path;
-  }
+  SpecTest() : ScratchDirTest("anfis_fdi_spec_test_") {}
   static nlohmann::ordered_json Spec() {
     return {{"schema", "anfis.validation/1"},
             {"runs",
@@ -278,8 +251,6 @@ class SpecTest : public ::testing::Test {
     ADD_FAILURE() << "accepted";
     return Error("", "");
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SpecTest, LoadsAValidSpec) {

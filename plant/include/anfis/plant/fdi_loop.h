@@ -52,6 +52,36 @@ class FdiInLoop : public LoopFdi {
   std::unique_ptr<System> system_;  // large: held on the heap
 };
 
+// An FdiInLoop that owns a copy of its FdiTables (the observer tables they point at must outlive
+// it): a run with edited parameters, e.g. the reconfiguration switched off.
+template <typename System, typename T>
+class OwnedFdiInLoop : public LoopFdi {
+ public:
+  explicit OwnedFdiInLoop(const runtime::FdiTables<T>& tables)
+      : tables_(tables), inner_(&tables_) {}
+  OwnedFdiInLoop(const OwnedFdiInLoop&) = delete;  // inner_ points into this object
+  OwnedFdiInLoop& operator=(const OwnedFdiInLoop&) = delete;
+  bool Init(const double h_cm[3], double u1_pct, double u2_pct) override {
+    return inner_.Init(h_cm, u1_pct, u2_pct);
+  }
+  runtime::FdiOutput<double> Step(const runtime::FdiInput<double>& in) override {
+    return inner_.Step(in);
+  }
+  double u2_held_pct() const override { return inner_.u2_held_pct(); }
+
+ private:
+  runtime::FdiTables<T> tables_;
+  FdiInLoop<System, T> inner_;
+};
+
+// `tables` with the eq. (24) reconfiguration kept (if configured) or switched off: the two runs
+// of a validation scenario (plant/fdi_validation.h).
+template <typename T>
+runtime::FdiTables<T> WithReconfiguration(runtime::FdiTables<T> tables, bool reconfigure) {
+  tables.params.reconfigure_on_alarm = tables.params.reconfigure_on_alarm && reconfigure;
+  return tables;
+}
+
 // What one closed-loop run with the FDI produced. Times in s, -1 when it did not happen.
 struct FdiRunSummary {
   std::string name;
