@@ -31,9 +31,23 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
+// Text for an XML 1.0 attribute value: the five markup characters as entities; tab, newline and
+// carriage return as character references (a raw one would be normalised to a space); the other
+// C0 control characters, which XML 1.0 forbids even as references, as the visible text \xNN.
 std::string XmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20) {
+      char buf[8];
+      if (c == '\t' || c == '\n' || c == '\r') {
+        std::snprintf(buf, sizeof buf, "&#%d;", u);
+      } else {
+        std::snprintf(buf, sizeof buf, "\\x%02X", u);
+      }
+      out += buf;
+      continue;
+    }
     switch (c) {
       case '&':
         out += "&amp;";

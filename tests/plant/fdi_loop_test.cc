@@ -328,11 +328,21 @@ struct XmlElement {
   int depth = 0;
 };
 
+// One of the five predefined entities, or a decimal character reference &#N; of a character XML
+// 1.0 allows (tab, newline, carriage return, or >= 0x20).
 bool ValidEntityAt(const std::string& s, std::size_t i) {
   for (const char* e : {"&amp;", "&lt;", "&gt;", "&quot;", "&apos;"}) {
     if (s.compare(i, std::char_traits<char>::length(e), e) == 0) return true;
   }
-  return false;
+  if (s.compare(i, 2, "&#") != 0) return false;
+  std::size_t j = i + 2;
+  long code = 0;
+  while (j < s.size() && j < i + 9 && std::isdigit(static_cast<unsigned char>(s[j]))) {
+    code = code * 10 + (s[j] - '0');
+    ++j;
+  }
+  if (j == i + 2 || j >= s.size() || s[j] != ';') return false;
+  return code == 0x9 || code == 0xA || code == 0xD || (code >= 0x20 && code <= 0x10FFFF);
 }
 
 bool ParseXml(const std::string& x, std::vector<XmlElement>* out, std::string* error) {
@@ -454,6 +464,23 @@ TEST(JUnitXmlTest, CountsRunsAndFailuresAndEscapes) {
   EXPECT_EQ(failures[0].attributes.at("message"),
             "alarm x &lt; y &amp; &quot;z&quot;; 2 false alarm(s)");
   EXPECT_EQ(xml.find("<b>"), std::string::npos);
+
+  // Control characters: XML 1.0 forbids the C0 ones but tab, newline and carriage return even as
+  // references; those three become references (a raw one in an attribute reads as a space).
+  ValidationSummary ctl;
+  ctl.runs.resize(1);
+  ctl.runs[0].with_reconfiguration.name = std::string("bell\x01 esc\x1b\tline\nnext\r");
+  ctl.runs[0].failures = {std::string("nul\0byte", 8)};
+  const std::string ctl_xml = ctl.JUnitXml("s");
+  for (const char c : ctl_xml) {
+    const auto u = static_cast<unsigned char>(c);
+    EXPECT_TRUE(u >= 0x20 || c == '\n') << "raw control character " << int{u};
+  }
+  elements.clear();
+  ASSERT_TRUE(ParseXml(ctl_xml, &elements, &error)) << error << "\n" << ctl_xml;
+  EXPECT_EQ(Elements(elements, "testcase").at(0).attributes.at("name"),
+            "bell\\x01 esc\\x1B&#9;line&#10;next&#13;");
+  EXPECT_EQ(Elements(elements, "failure").at(0).attributes.at("message"), "nul\\x00byte");
 
   // Without failures and without a campaign.
   ValidationSummary ok;
