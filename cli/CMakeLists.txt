@@ -14,7 +14,8 @@ add_executable(anfis
   validate.cc
   emit.cc
   calibrate.cc
-  eval.cc)
+  eval.cc
+  exchange.cc)
 target_include_directories(anfis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anfis PRIVATE anfis_trainer anfis_codegen anfis_plant_excitation anfis_plant_validation anfis_plant_sim anfis_plant_control
                                      anfis_plant_model anfis_core CLI11::CLI11)

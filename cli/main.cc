@@ -10,6 +10,7 @@
 #include "command.h"
 #include "emit_command.h"
 #include "eval_command.h"
+#include "exchange_command.h"
 #include "fit_command.h"
 #include "plot_command.h"
 #include "search_command.h"
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
   anfis::cli::RegisterValidate(app);
   anfis::cli::RegisterEmit(app);
   anfis::cli::RegisterCalibrate(app);
+  anfis::cli::RegisterExport(app);
+  anfis::cli::RegisterImport(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -16,42 +16,18 @@
 #include "anfis/core/error.h"
 #include "anfis/core/fdi_config.h"
 #include "anfis/core/log.h"
+#include "cli_runner.h"
 
 namespace anfis {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Outcome = CliOutcome;
 
-class FdiCliTest : public ::testing::Test {
+class FdiCliTest : public CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("anfis_fdi_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Outcome Anfis(const std::string& args) const {
-    const std::string out = Path("stdout.txt"), err = Path("stderr.txt");
-    const std::string command = std::string(ANFIS_CLI) + " " + args + " >" + out + " 2>" + err;
-    const int status = std::system(command.c_str());
-    Outcome o;
-    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    o.out = ReadFile(out);
-    o.err = ReadFile(err);
-    return o;
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
+  FdiCliTest() : CliTest("anfis_fdi_cli_test_") {}
 };
 
 // The number of runs and whether a campaign is listed, read from the spec itself, so that the

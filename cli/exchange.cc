@@ -1,0 +1,167 @@
+// anfis export --to fis|fll <model.json> -o <file>: the model as a static Sugeno system in the
+// other tool's format; what the format cannot hold (input scaling, folded in; observer lags and
+// recurrence; provenance) is listed on stderr and as comments in the file.
+//
+// anfis import <file.fis|.fll> -o <model.json> [--observer <signal> ...]: a static model, or with
+// --observer one wrapped as a dedicated observer (each input a regressor: from --regressors, or
+// parsed from input names of the form signal[k] / signal[k-N], which is how `anfis export` names
+// an observer's inputs), ready for `anfis emit`. The output file is written atomically and only
+// when the model is valid.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "anfis/core/error.h"
+#include "anfis/core/imex/fis_format.h"
+#include "anfis/core/imex/fll_format.h"
+#include "anfis/core/model_json.h"
+#include "exchange_command.h"
+
+namespace anfis::cli {
+namespace {
+
+std::string FormatOf(const std::string& explicit_format, const std::string& path,
+                     const char* option) {
+  if (!explicit_format.empty()) return explicit_format;
+  const auto dot = path.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+  if (ext == "fis" || ext == "fll") return ext;
+  throw Error(option, "cannot tell the format of \"" + path + "\" (.fis or .fll); say it with " +
+                          std::string(option[2] == 't' ? "--to" : "--from"));
+}
+
+struct ExportArgs {
+  std::string model;
+  std::string to;
+  std::string out;
+  bool quiet = false;
+};
+
+void RunExport(const ExportArgs& a) {
+  const AnfisModel model = LoadModel(a.model);
+  const std::string format = FormatOf(a.to, a.out, "--to");
+  const std::vector<std::string> dropped = format == "fis"
+                                               ? imex::WriteFisFile(model, a.out).dropped
+                                               : imex::WriteFllFile(model, a.out).dropped;
+  if (a.quiet) return;
+  std::fprintf(stderr, "export: %s -> %s (%s)\n", a.model.c_str(), a.out.c_str(),
+               format == "fis" ? "MATLAB .fis" : "fuzzylite FLL");
+  for (const std::string& d : dropped) std::fprintf(stderr, "export: left out: %s\n", d.c_str());
+}
+
+struct ImportArgs {
+  std::string file;
+  std::string from;
+  std::string out;
+  std::string name;
+  std::string observer;  // output signal; empty: a static model
+  std::vector<std::string> regressors;
+  double sample_time_s = 1.0;
+  bool quiet = false;
+};
+
+// signal:lag, or an input name signal[k] / signal[k-N].
+bool ParseRegressor(const std::string& text, bool as_name, ModelInput* in) {
+  static const std::regex kName(R"(^([A-Za-z_][A-Za-z0-9_]*)\[k(?:-([0-9]+))?\]$)");
+  static const std::regex kSpec(R"(^([A-Za-z_][A-Za-z0-9_]*):([0-9]+)$)");
+  std::smatch m;
+  if (!std::regex_match(text, m, as_name ? kName : kSpec)) return false;
+  in->signal = m[1];
+  const std::string lag = m[2];
+  if (lag.size() > 6) return false;
+  in->lag = lag.empty() ? 0 : std::stoi(lag);
+  return true;
+}
+
+void WrapAsObserver(const ImportArgs& a, AnfisModel* model) {
+  const size_t n = model->num_inputs();
+  if (!a.regressors.empty() && a.regressors.size() != n) {
+    throw Error("--regressors", std::to_string(a.regressors.size()) + " given, the model has " +
+                                    std::to_string(n) + " inputs");
+  }
+  for (size_t i = 0; i < n; ++i) {
+    ModelInput in = model->inputs()[i];
+    if (!a.regressors.empty()) {
+      if (!ParseRegressor(a.regressors[i], false, &in)) {
+        throw Error("--regressors", "\"" + a.regressors[i] + "\" is not signal:lag");
+      }
+    } else if (!ParseRegressor(in.name, true, &in)) {
+      throw Error("--observer", "input " + std::to_string(i + 1) + " \"" + in.name +
+                                    "\" does not name a regressor (signal[k] or signal[k-N]); "
+                                    "give --regressors signal:lag,...");
+    }
+    ModelInput& target = model->mutable_input(i);
+    target.signal = in.signal;
+    target.lag = in.lag;
+  }
+  model->set_kind(ModelKind::kObserver);
+  model->set_output(a.observer);
+  model->set_sample_time_s(a.sample_time_s);
+}
+
+void RunImport(const ImportArgs& a) {
+  const std::string format = FormatOf(a.from, a.file, "--from");
+  std::vector<std::string> notes;
+  AnfisModel model;
+  if (format == "fis") {
+    imex::FisImport r = imex::ReadFisFile(a.file);
+    model = std::move(r.model);
+    notes = std::move(r.notes);
+  } else {
+    imex::FllImport r = imex::ReadFllFile(a.file);
+    model = std::move(r.model);
+    notes = std::move(r.notes);
+  }
+  if (!a.name.empty()) model.set_name(a.name);
+  if (!a.observer.empty()) WrapAsObserver(a, &model);
+  std::string why;
+  if (!model.IsValid(&why)) throw Error(a.out, "the imported model is not valid: " + why);
+  SaveModel(model, a.out);
+  if (a.quiet) return;
+  std::fprintf(stderr, "import: %s -> %s (%s, %zu inputs, %zu rules%s)\n", a.file.c_str(),
+               a.out.c_str(), model.partition() == runtime::Partition::kGrid ? "grid" : "scatter",
+               model.num_inputs(), model.num_rules(),
+               a.observer.empty() ? ", static" : (", observer of " + a.observer).c_str());
+  for (const std::string& note : notes) std::fprintf(stderr, "import: note: %s\n", note.c_str());
+}
+
+}  // namespace
+
+void RegisterExport(CLI::App& app) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "export", "write a model as a MATLAB .fis or a fuzzylite FLL file (static Sugeno system)");
+  cmd->add_option("model", args->model, "model JSON (anfis.model/1)")->required();
+  cmd->add_option("-o,--out", args->out, "output file (.fis or .fll)")->required();
+  cmd->add_option("--to", args->to, "format (default: from the output's extension)")
+      ->check(CLI::IsMember({"fis", "fll"}));
+  cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
+  cmd->callback([args]() { RunExport(*args); });
+}
+
+void RegisterImport(CLI::App& app) {
+  auto args = std::make_shared<ImportArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "import", "read a MATLAB .fis or fuzzylite FLL file into a model JSON (static or observer)");
+  cmd->add_option("file", args->file, ".fis or .fll file")->required();
+  cmd->add_option("-o,--out", args->out, "model JSON to write")->required();
+  cmd->add_option("--from", args->from, "format (default: from the file's extension)")
+      ->check(CLI::IsMember({"fis", "fll"}));
+  cmd->add_option("--name", args->name, "model name (default: the file's system name)");
+  cmd->add_option("--observer", args->observer,
+                  "wrap as a dedicated observer estimating this signal (e.g. h1_cm)");
+  cmd->add_option("--regressors", args->regressors,
+                  "with --observer: signal:lag per input, in order (default: parsed from input "
+                  "names signal[k-N])")
+      ->delimiter(',');
+  cmd->add_option("--sample-time-s", args->sample_time_s, "with --observer: sample time, s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
+  cmd->callback([args]() { RunImport(*args); });
+}
+
+}  // namespace anfis::cli

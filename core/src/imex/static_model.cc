@@ -1,0 +1,82 @@
+#include "anfis/core/imex/static_model.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "anfis/core/error.h"
+
+namespace anfis::imex {
+
+StaticModel ToStaticModel(const AnfisModel& model) {
+  model.Validate();
+  StaticModel out{model, {}};
+  AnfisModel& m = out.model;
+  const size_t n = model.num_inputs();
+  bool scaled = false;
+  for (size_t i = 0; i < n; ++i) {
+    const double o = model.offset(i);
+    const double s = model.scale(i);
+    scaled = scaled || o != 0.0 || s != 1.0;
+    for (size_t j = 0; j < model.mf_count(i); ++j) {
+      MembershipFunction mf = model.mf(i, j);
+      mf.centre = o + s * mf.centre;
+      mf.width = s * mf.width;
+      m.set_mf(i, j, mf);
+    }
+    m.set_scaling(i, 0.0, 1.0);
+  }
+  for (size_t r = 0; r < model.num_rules(); ++r) {
+    std::vector<double> p(n);
+    double q = model.constant(r);
+    for (size_t i = 0; i < n; ++i) {
+      p[i] = model.coefficient(r, i) / model.scale(i);
+      q -= model.coefficient(r, i) * model.offset(i) / model.scale(i);
+    }
+    m.set_consequent(r, p, q);
+  }
+  if (scaled) {
+    out.dropped.push_back(
+        "input scaling: folded into the MF parameters and the consequents (same function, "
+        "rounding differences only)");
+  }
+  if (model.kind() == ModelKind::kObserver) {
+    std::string regressors;
+    for (size_t i = 0; i < n; ++i) {
+      const ModelInput& in = model.inputs()[i];
+      regressors += (i ? ", " : "") + in.name;
+      m.mutable_input(i).signal.clear();
+      m.mutable_input(i).lag = 0;
+    }
+    out.dropped.push_back("observer structure: the inputs are the regressors " + regressors +
+                          " (signal lags and the recurrent self input are not represented)");
+    char sample_time[32];
+    std::snprintf(sample_time, sizeof sample_time, "%g", model.sample_time_s());
+    out.dropped.push_back(std::string("observer sample time ") + sample_time + " s");
+    m.set_kind(ModelKind::kStatic);
+    m.set_sample_time_s(0.0);
+  }
+  if (!model.provenance().empty()) {
+    out.dropped.push_back("training provenance");
+    m.mutable_provenance() = nlohmann::json::object();
+  }
+  m.Validate();
+  return out;
+}
+
+std::vector<std::pair<double, double>> InputRanges(const AnfisModel& static_model) {
+  std::vector<std::pair<double, double>> ranges;
+  for (size_t i = 0; i < static_model.num_inputs(); ++i) {
+    double lo = 0, hi = 0;
+    for (size_t j = 0; j < static_model.mf_count(i); ++j) {
+      const MembershipFunction mf = static_model.mf(i, j);
+      const double x = static_model.offset(i) + static_model.scale(i) * mf.centre;
+      const double w = 3.0 * static_model.scale(i) * mf.width;
+      lo = j == 0 ? x - w : std::min(lo, x - w);
+      hi = j == 0 ? x + w : std::max(hi, x + w);
+    }
+    ranges.emplace_back(lo, hi);
+  }
+  return ranges;
+}
+
+}  // namespace anfis::imex
