@@ -8,9 +8,9 @@
 // an observer's inputs), ready for `anfis emit`. The output file is written atomically and only
 // when the model is valid.
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <cstdio>
 #include <memory>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -63,16 +63,44 @@ struct ImportArgs {
   bool quiet = false;
 };
 
-// signal:lag, or an input name signal[k] / signal[k-N].
+bool IsSignalName(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  for (const char c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+  }
+  return true;
+}
+
+// A lag of 1 to 6 digits.
+bool ParseLag(const std::string& s, int* lag) {
+  if (s.empty() || s.size() > 6) return false;
+  for (const char c : s) {
+    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+  }
+  *lag = std::stoi(s);
+  return true;
+}
+
+// "signal:lag" (as_name false) or an input name "signal[k]" / "signal[k-N]" (as_name true).
 bool ParseRegressor(const std::string& text, bool as_name, ModelInput* in) {
-  static const std::regex kName(R"(^([A-Za-z_][A-Za-z0-9_]*)\[k(?:-([0-9]+))?\]$)");
-  static const std::regex kSpec(R"(^([A-Za-z_][A-Za-z0-9_]*):([0-9]+)$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, as_name ? kName : kSpec)) return false;
-  in->signal = m[1];
-  const std::string lag = m[2];
-  if (lag.size() > 6) return false;
-  in->lag = lag.empty() ? 0 : std::stoi(lag);
+  std::string signal, lag_text;
+  if (as_name) {
+    const size_t open = text.find("[k");
+    if (open == std::string::npos || text.back() != ']') return false;
+    signal = text.substr(0, open);
+    const std::string inner = text.substr(open + 2, text.size() - open - 3);  // "" or "-N"
+    if (!inner.empty() && (inner[0] != '-' || inner.size() < 2)) return false;
+    lag_text = inner.empty() ? "0" : inner.substr(1);
+  } else {
+    const size_t colon = text.find(':');
+    if (colon == std::string::npos) return false;
+    signal = text.substr(0, colon);
+    lag_text = text.substr(colon + 1);
+  }
+  int lag = 0;
+  if (!IsSignalName(signal) || !ParseLag(lag_text, &lag)) return false;
+  in->signal = signal;
+  in->lag = lag;
   return true;
 }
 

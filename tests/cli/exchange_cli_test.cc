@@ -129,10 +129,20 @@ TEST_F(ExchangeCliTest, BadInputIsAnErrorWithItsLineAndWritesNothing) {
   EXPECT_EQ(Anfis("export models/observers/x12.json -o " + Path("x12.txt")).exit_code, 1);
   EXPECT_EQ(Anfis("export models/observers/x12.json --to xml -o " + Path("x")).exit_code, 2);
   EXPECT_EQ(Anfis("import " + Path("none.fis") + " -o " + Path("n.json")).exit_code, 1);
-  EXPECT_EQ(Anfis("import " + Path("x12.fis") + " -o " + Path("n.json") +
-                  " --observer h1_cm --regressors h2_cm:1")
+  // Regressors: one per input, each signal:lag with a lag of digits.
+  for (const char* regs :
+       {"h2_cm:1", "self:1,h2_cm,h2_cm:1,u1_pct:1,u2_pct:1",
+        "self:1,h2_cm:-1,h2_cm:1,u1_pct:1,u2_pct:1", "self:1,2h:0,h2_cm:1,u1_pct:1,u2_pct:1"}) {
+    const CliOutcome bad = Anfis("import " + Path("x12.fis") + " -o " + Path("n.json") +
+                                 " --observer h1_cm --regressors " + regs);
+    EXPECT_EQ(bad.exit_code, 1) << regs;
+    EXPECT_NE(bad.err.find("--regressors"), std::string::npos) << regs << ": " << bad.err;
+  }
+  EXPECT_FALSE(fs::exists(Path("n.json")));
+  EXPECT_EQ(Anfis("import " + Path("x12.fis") + " -q -o " + Path("n.json") +
+                  " --observer h1_cm --regressors self:1,h2_cm:0,h2_cm:1,u1_pct:1,u2_pct:1")
                 .exit_code,
-            1);
+            0);
 }
 
 }  // namespace
