@@ -92,6 +92,16 @@ void ExpectRoundTripAgrees(const AnfisModel& original, std::uint64_t seed) {
   EXPECT_LE(worst, 1.0) << original.name();
 }
 
+// The [System] section of a one-output Sugeno FIS with the methods of ANFIS (product T-norm,
+// eq. (12); weighted average, eq. (15)), as WriteFis writes it: 12 lines, each ending in "\n".
+std::string SugenoSystemSection(const std::string& name, int num_inputs, int num_rules) {
+  return "[System]\nName='" + name +
+         "'\nType='sugeno'\nVersion=2.0\nNumInputs=" + std::to_string(num_inputs) +
+         "\nNumOutputs=1\nNumRules=" + std::to_string(num_rules) +
+         "\nAndMethod='prod'\nOrMethod='probor'\nImpMethod='prod'\nAggMethod='sum'\n"
+         "DefuzzMethod='wtaver'\n";
+}
+
 // --- Writing.
 
 TEST(FisWrite, SmallGridIsWrittenExactlyInMatlabsLayout) {
@@ -106,20 +116,8 @@ TEST(FisWrite, SmallGridIsWrittenExactlyInMatlabsLayout) {
   // Output range: rule 1 over [-2, 4] x [-2.5, 3.5] spans 3 - 2 - 5 = -4 ... 3 + 4 + 7 = 14,
   // rule 2 spans 0.25 - 4 - 1.25 = -5 ... 0.25 + 2 + 1.75 = 4: the hull is [-5, 14].
   const std::string expected = std::string("% Fuzzy inference system written by anfis ") +
-                               Version() + " from model \"g\".\n" + R"(
-[System]
-Name='g'
-Type='sugeno'
-Version=2.0
-NumInputs=2
-NumOutputs=1
-NumRules=2
-AndMethod='prod'
-OrMethod='probor'
-ImpMethod='prod'
-AggMethod='sum'
-DefuzzMethod='wtaver'
-
+                               Version() + " from model \"g\".\n\n" +
+                               SugenoSystemSection("g", 2, 2) + R"(
 [Input1]
 Name='level_cm'
 Range=[-2 4]
@@ -445,19 +443,7 @@ TEST(FisRead, ExactScatterIsRecognised) {
 TEST(FisRead, OtherRulePatternsBecomeScatterCopiesAndSaySo) {
   // An incomplete grid: a has 3 MFs, b has 2; the rules use (1,1), (2,2), (2,1) and a's MF 3
   // not at all; two rules share output MF 1 and output MF 3 is unused.
-  const std::string text = R"([System]
-Name='partial'
-Type='sugeno'
-Version=2.0
-NumInputs=2
-NumOutputs=1
-NumRules=3
-AndMethod='prod'
-OrMethod='probor'
-ImpMethod='prod'
-AggMethod='sum'
-DefuzzMethod='wtaver'
-
+  const std::string text = SugenoSystemSection("partial", 2, 3) + R"(
 [Input1]
 Name='a'
 Range=[-5 5]

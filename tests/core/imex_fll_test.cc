@@ -383,6 +383,13 @@ std::string WithLine(size_t no, const std::string& line) {
   return Join(lines);
 }
 
+// Expects reading the base file with line `no` replaced by `line` (as "bad.fll") to throw an
+// anfis::Error at `where` whose message contains `word`.
+void ExpectLineRefused(size_t no, const std::string& line, const std::string& where,
+                       const std::string& word) {
+  ExpectError([&] { ReadFll(WithLine(no, line), "bad.fll"); }, where, word);
+}
+
 TEST(FllFormat, BaseFileOfTheBadCasesIsValid) {
   const FllImport in = ReadFll(Join(BaseLines()), "bad.fll");
   ASSERT_EQ(in.model.partition(), Partition::kGrid);
@@ -402,23 +409,22 @@ TEST(FllFormat, BaseFileOfTheBadCasesIsValid) {
 }
 
 TEST(FllFormat, RefusesUnsupportedTermsWithTheirLine) {
-  auto read = [](const std::string& text) { return [text] { ReadFll(text, "bad.fll"); }; };
-  ExpectError(read(WithLine(6, "  term: a1 Triangle 0 1 2")), "bad.fll:6: term", "Triangle");
-  ExpectError(read(WithLine(21, "  term: r1 Triangle 0 1 2")), "bad.fll:21: term", "Triangle");
-  ExpectError(read(WithLine(21, "  term: r1 Gaussian 0 1")), "bad.fll:21: term", "unsupported");
-  ExpectError(read(WithLine(6, "  term: a1 Linear 0 1 2")), "bad.fll:6: term", "unsupported");
-  ExpectError(read(WithLine(6, "  term: a1 Gaussian 0")), "bad.fll:6: term", "2 parameters");
-  ExpectError(read(WithLine(7, "  term: a2 Bell 1 2 3 4 5")), "bad.fll:7: term", "3 parameters");
-  ExpectError(read(WithLine(21, "  term: r1 Linear 1 2")), "bad.fll:21: term", "expected 3");
-  ExpectError(read(WithLine(22, "  term: r2 Constant 4 5")), "bad.fll:22: term", "1 parameter");
-  ExpectError(read(WithLine(6, "  term: a1 Gaussian 0 1x")), "bad.fll:6: term", "'1x'");
-  ExpectError(read(WithLine(6, "  term: a1 Gaussian 0 nan")), "bad.fll:6: term", "finite");
-  ExpectError(read(WithLine(6, "  term: a1 Gaussian 0 -1")), "bad.fll:6: term", "> 0");
-  ExpectError(read(WithLine(7, "  term: a2 Bell 1 2 0")), "bad.fll:7: term", "slope");
-  ExpectError(read(WithLine(6, "  term: a1 Gaussian 0 1 0.5")), "bad.fll:6: term", "height");
-  ExpectError(read(WithLine(7, "  term: a1 Bell 1 2 3")), "bad.fll:7: term", "duplicate");
-  ExpectError(read(WithLine(7, "  term: very Bell 1 2 3")), "bad.fll:7: term", "keyword");
-  ExpectError(read(WithLine(7, "  term: a2")), "bad.fll:7: term", "name Type");
+  ExpectLineRefused(6, "  term: a1 Triangle 0 1 2", "bad.fll:6: term", "Triangle");
+  ExpectLineRefused(21, "  term: r1 Triangle 0 1 2", "bad.fll:21: term", "Triangle");
+  ExpectLineRefused(21, "  term: r1 Gaussian 0 1", "bad.fll:21: term", "unsupported");
+  ExpectLineRefused(6, "  term: a1 Linear 0 1 2", "bad.fll:6: term", "unsupported");
+  ExpectLineRefused(6, "  term: a1 Gaussian 0", "bad.fll:6: term", "2 parameters");
+  ExpectLineRefused(7, "  term: a2 Bell 1 2 3 4 5", "bad.fll:7: term", "3 parameters");
+  ExpectLineRefused(21, "  term: r1 Linear 1 2", "bad.fll:21: term", "expected 3");
+  ExpectLineRefused(22, "  term: r2 Constant 4 5", "bad.fll:22: term", "1 parameter");
+  ExpectLineRefused(6, "  term: a1 Gaussian 0 1x", "bad.fll:6: term", "'1x'");
+  ExpectLineRefused(6, "  term: a1 Gaussian 0 nan", "bad.fll:6: term", "finite");
+  ExpectLineRefused(6, "  term: a1 Gaussian 0 -1", "bad.fll:6: term", "> 0");
+  ExpectLineRefused(7, "  term: a2 Bell 1 2 0", "bad.fll:7: term", "slope");
+  ExpectLineRefused(6, "  term: a1 Gaussian 0 1 0.5", "bad.fll:6: term", "height");
+  ExpectLineRefused(7, "  term: a1 Bell 1 2 3", "bad.fll:7: term", "duplicate");
+  ExpectLineRefused(7, "  term: very Bell 1 2 3", "bad.fll:7: term", "keyword");
+  ExpectLineRefused(7, "  term: a2", "bad.fll:7: term", "name Type");
 }
 
 TEST(FllFormat, RefusesUnsupportedRulesWithTheirLine) {
@@ -448,46 +454,39 @@ TEST(FllFormat, RefusesUnsupportedRulesWithTheirLine) {
 }
 
 TEST(FllFormat, RefusesOtherMethodsAndSettingsWithTheirLine) {
-  auto read = [](const std::string& text) { return [text] { ReadFll(text, "bad.fll"); }; };
-  ExpectError(read(WithLine(25, "  conjunction: Minimum")), "bad.fll:25: conjunction", "Minimum");
-  ExpectError(read(WithLine(25, "  conjunction: none")), "bad.fll:25: conjunction",
-              "AlgebraicProduct");
-  ExpectError(read(WithLine(18, "  defuzzifier: Centroid 100")), "bad.fll:18: defuzzifier",
-              "Centroid");
-  ExpectError(read(WithLine(18, "  defuzzifier: WeightedAverage Tsukamoto")),
-              "bad.fll:18: defuzzifier", "Tsukamoto");
-  ExpectError(read(WithLine(18, "  defuzzifier: WeightedSum TakagiSugeno")),
-              "bad.fll:18: defuzzifier", "WeightedSum");
-  ExpectError(read(WithLine(18, "  description: no defuzzifier")), "bad.fll:13: defuzzifier",
-              "missing");
-  ExpectError(read(WithLine(17, "  aggregation: Maximum")), "bad.fll:17: aggregation", "Maximum");
-  ExpectError(read(WithLine(28, "  activation: Highest 2")), "bad.fll:28: activation", "Highest");
-  ExpectError(read(WithLine(5, "  lock-range: true")), "bad.fll:5: lock-range", "clamps");
-  ExpectError(read(WithLine(16, "  lock-range: true")), "bad.fll:16: lock-range", "clamps");
-  ExpectError(read(WithLine(3, "  enabled: false")), "bad.fll:3: enabled", "disabled");
-  ExpectError(read(WithLine(14, "  enabled: false")), "bad.fll:14: enabled", "disabled");
-  ExpectError(read(WithLine(24, "  enabled: false")), "bad.fll:24: enabled", "disabled");
-  ExpectError(read(WithLine(3, "  enabled: maybe")), "bad.fll:3: enabled", "true or false");
-  ExpectError(read(WithLine(4, "  range: -1")), "bad.fll:4: range", "minimum maximum");
-  ExpectError(read(WithLine(4, "  range: -1 one")), "bad.fll:4: range", "'one'");
-  ExpectError(read(WithLine(19, "  default: none")), "bad.fll:19: default", "number");
-  ExpectError(read(WithLine(3, "  colour: red")), "bad.fll:3: colour", "unknown key");
-  ExpectError(read(WithLine(3, "  enabled true")), "bad.fll:3", "key: value");
-  ExpectError(read(WithLine(1, "  enabled: true")), "bad.fll:1: enabled", "outside");
+  ExpectLineRefused(25, "  conjunction: Minimum", "bad.fll:25: conjunction", "Minimum");
+  ExpectLineRefused(25, "  conjunction: none", "bad.fll:25: conjunction", "AlgebraicProduct");
+  ExpectLineRefused(18, "  defuzzifier: Centroid 100", "bad.fll:18: defuzzifier", "Centroid");
+  ExpectLineRefused(18, "  defuzzifier: WeightedAverage Tsukamoto", "bad.fll:18: defuzzifier",
+                    "Tsukamoto");
+  ExpectLineRefused(18, "  defuzzifier: WeightedSum TakagiSugeno", "bad.fll:18: defuzzifier",
+                    "WeightedSum");
+  ExpectLineRefused(18, "  description: no defuzzifier", "bad.fll:13: defuzzifier", "missing");
+  ExpectLineRefused(17, "  aggregation: Maximum", "bad.fll:17: aggregation", "Maximum");
+  ExpectLineRefused(28, "  activation: Highest 2", "bad.fll:28: activation", "Highest");
+  ExpectLineRefused(5, "  lock-range: true", "bad.fll:5: lock-range", "clamps");
+  ExpectLineRefused(16, "  lock-range: true", "bad.fll:16: lock-range", "clamps");
+  ExpectLineRefused(3, "  enabled: false", "bad.fll:3: enabled", "disabled");
+  ExpectLineRefused(14, "  enabled: false", "bad.fll:14: enabled", "disabled");
+  ExpectLineRefused(24, "  enabled: false", "bad.fll:24: enabled", "disabled");
+  ExpectLineRefused(3, "  enabled: maybe", "bad.fll:3: enabled", "true or false");
+  ExpectLineRefused(4, "  range: -1", "bad.fll:4: range", "minimum maximum");
+  ExpectLineRefused(4, "  range: -1 one", "bad.fll:4: range", "'one'");
+  ExpectLineRefused(19, "  default: none", "bad.fll:19: default", "number");
+  ExpectLineRefused(3, "  colour: red", "bad.fll:3: colour", "unknown key");
+  ExpectLineRefused(3, "  enabled true", "bad.fll:3", "key: value");
+  ExpectLineRefused(1, "  enabled: true", "bad.fll:1: enabled", "outside");
 }
 
 TEST(FllFormat, RefusesStructureProblemsWithTheirLine) {
-  auto read = [](const std::string& text) { return [text] { ReadFll(text, "bad.fll"); }; };
-  ExpectError(read(WithLine(23, "OutputVariable: z")), "bad.fll:23: OutputVariable",
-              "only one output");
-  ExpectError(read(WithLine(31, "RuleBlock: more")), "bad.fll:31: RuleBlock", "second RuleBlock");
-  ExpectError(read(WithLine(31, "InputVariable: c")), "bad.fll:31: InputVariable",
-              "after the RuleBlock");
-  ExpectError(read(WithLine(31, "Engine: again")), "bad.fll:31: Engine", "second Engine");
-  ExpectError(read(WithLine(2, "InputVariable: a-b")), "bad.fll:2: InputVariable", "characters");
-  ExpectError(read(WithLine(2, "InputVariable: then")), "bad.fll:2: InputVariable", "keyword");
-  ExpectError(read(WithLine(8, "InputVariable: a")), "bad.fll:8: InputVariable", "duplicate");
-  ExpectError(read(WithLine(13, "OutputVariable: b")), "bad.fll:13: OutputVariable", "duplicate");
+  ExpectLineRefused(23, "OutputVariable: z", "bad.fll:23: OutputVariable", "only one output");
+  ExpectLineRefused(31, "RuleBlock: more", "bad.fll:31: RuleBlock", "second RuleBlock");
+  ExpectLineRefused(31, "InputVariable: c", "bad.fll:31: InputVariable", "after the RuleBlock");
+  ExpectLineRefused(31, "Engine: again", "bad.fll:31: Engine", "second Engine");
+  ExpectLineRefused(2, "InputVariable: a-b", "bad.fll:2: InputVariable", "characters");
+  ExpectLineRefused(2, "InputVariable: then", "bad.fll:2: InputVariable", "keyword");
+  ExpectLineRefused(8, "InputVariable: a", "bad.fll:8: InputVariable", "duplicate");
+  ExpectLineRefused(13, "OutputVariable: b", "bad.fll:13: OutputVariable", "duplicate");
 
   std::vector<std::string> lines = BaseLines();
   lines.resize(28);  // no rules

@@ -1,6 +1,6 @@
 // Test support shared by the exchange-format suites (tests/core/imex_*_test.cc): random static
 // models, random inputs in a box, the rounding tolerance of folding the input scaling into the
-// parameters (core/imex/static_model.h), and an expectation on anfis::Error.
+// parameters (core/imex/static_model.h), and ExpectError (expect_error.h) for these suites.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -15,22 +15,13 @@
 #include "anfis/core/anfis_model.h"
 #include "anfis/core/error.h"
 #include "anfis/core/random.h"
+#include "expect_error.h"
 
 namespace anfis::imex::testing_support {
 
 using runtime::MembershipKind;
 
-// Runs `f`, expects an anfis::Error at exactly `where` whose message contains `word`.
-template <typename F>
-void ExpectError(F f, const std::string& where, const std::string& word) {
-  try {
-    f();
-    ADD_FAILURE() << "no error (expected " << where << ": ..." << word << "...)";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.where(), where) << e.what();
-    EXPECT_NE(e.what_only().find(word), std::string::npos) << e.what();
-  }
-}
+using anfis::testing_support::ExpectError;  // expect_error.h
 
 inline bool Contains(const std::vector<std::string>& lines, const std::string& word) {
   for (const std::string& l : lines) {

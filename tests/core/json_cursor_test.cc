@@ -12,23 +12,14 @@
 
 #include "anfis/core/error.h"
 #include "anfis/core/random.h"
+#include "expect_error.h"
 
 namespace anfis {
 namespace {
 
 JsonCursor Doc(const std::string& text) { return JsonCursor::Parse(text, "cfg.json"); }
 
-// Runs `f`, expects an anfis::Error at `where` whose message contains `word`.
-template <typename F>
-void ExpectError(F f, const std::string& where, const std::string& word) {
-  try {
-    f();
-    ADD_FAILURE() << "no error (expected " << where << ": ..." << word << "...)";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.where(), where) << e.what();
-    EXPECT_NE(e.what_only().find(word), std::string::npos) << e.what();
-  }
-}
+using testing_support::ExpectError;
 
 TEST(JsonCursor, ReadsValidValues) {
   const JsonCursor j = Doc(R"({"x": 1.5, "n": 3, "f": 3.0, "b": true, "s": "hi",

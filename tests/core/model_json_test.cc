@@ -15,6 +15,7 @@
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
 #include "anfis/core/random.h"
+#include "expect_error.h"
 
 namespace anfis {
 namespace {
@@ -25,17 +26,7 @@ using runtime::Partition;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Runs `f`, expects an anfis::Error at `where` whose message contains `word`.
-template <typename F>
-void ExpectError(F f, const std::string& where, const std::string& word) {
-  try {
-    f();
-    ADD_FAILURE() << "no error (expected " << where << ": ..." << word << "...)";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.where(), where) << e.what();
-    EXPECT_NE(e.what_only().find(word), std::string::npos) << e.what();
-  }
-}
+using testing_support::ExpectError;
 
 // A static grid model: 2 inputs with 2 and 3 MFs (Gaussians and bells), scaling, odd doubles.
 AnfisModel StaticGrid() {

@@ -19,6 +19,7 @@
 #include <new>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "anfis/core/fdi_config.h"
@@ -664,6 +665,24 @@ TEST(FdiSystemLoopTest, SeparationIdentifiesTheExtremesEarlier) {
   }
 }
 
+// ---- Drains in tank 1: the fault-free scenario run for duration_s with the given h3 set points
+// (s, cm) and the tank-1 drain opened at open_s and, when close_s >= 0, closed again at close_s.
+plant::Scenario TankOneDrainScenario(double duration_s, std::vector<plant::SetPoint> set_points,
+                                     double open_s, double close_s = -1) {
+  plant::Scenario s = FdiScenario("no-fault");
+  s.duration_s = duration_s;
+  s.control.set_points = std::move(set_points);
+  auto drain = [](double t_s, bool on) {
+    plant::ScenarioEvent e = Event(t_s, plant::EventType::kDrain);
+    e.index = 0;
+    e.on = on;
+    return e;
+  };
+  s.events = {drain(open_s, true)};
+  if (close_s >= 0) s.events.push_back(drain(close_s, false));
+  return s;
+}
+
 // A drain in tank 1 compensated by the loop for 14 min keeps F_ACT set (the detection function
 // stays above its threshold, so it never re-arms) while the frozen-input copy C explains the
 // levels; a set point step then opens a control error at once. The C condition measures that
@@ -671,16 +690,7 @@ TEST(FdiSystemLoopTest, SeparationIdentifiesTheExtremesEarlier) {
 // the current set point this scenario raised a false "stuck at last position" 2 s after the
 // step, for five noise seeds out of five).
 TEST(FdiSystemLoopTest, SetPointStepDuringACompensatedDrainRaisesNoAlarm) {
-  plant::Scenario s = FdiScenario("no-fault");
-  s.duration_s = 1800;
-  s.control.set_points = {{0, 20}, {1140, 22}};
-  plant::ScenarioEvent open = Event(300, plant::EventType::kDrain);
-  open.index = 0;
-  open.on = true;
-  plant::ScenarioEvent close = Event(1200, plant::EventType::kDrain);
-  close.index = 0;
-  close.on = false;
-  s.events = {open, close};
+  plant::Scenario s = TankOneDrainScenario(1800, {{0, 20}, {1140, 22}}, 300, 1200);
   for (const std::uint64_t seed : {4101u, 4102u, 4103u}) {
     SCOPED_TRACE(seed);
     s.sim.seed = seed;
@@ -699,13 +709,7 @@ TEST(FdiSystemLoopTest, SetPointStepDuringACompensatedDrainRaisesNoAlarm) {
 // valve stuck at that moment looks like. This pins the known false alarm (docs/fdi.md): if the
 // logic ever tells the two apart, the documentation must change with it.
 TEST(FdiSystemLoopTest, DrainAtASetPointStepLooksLikeAStuckValve) {
-  plant::Scenario s = FdiScenario("no-fault");
-  s.duration_s = 900;
-  s.control.set_points = {{0, 19}, {300, 22}};
-  plant::ScenarioEvent open = Event(300, plant::EventType::kDrain);
-  open.index = 0;
-  open.on = true;
-  s.events = {open};
+  plant::Scenario s = TankOneDrainScenario(900, {{0, 19}, {300, 22}}, 300);
   s.sim.seed = 4201;
   const LoopRun run = RunLoop(s);
   EXPECT_EQ(run.summary.alarm, ActuatorFault::kStuckAtLastPosition)

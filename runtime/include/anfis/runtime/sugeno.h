@@ -194,6 +194,87 @@ constexpr std::size_t SugenoRuleMfIndex(const SugenoView<T>& model, std::size_t 
   return base + GridRuleMf(model.mf_counts, model.num_inputs, rule, input);
 }
 
+// Steps of the forward pass that SugenoFiringStrengths / SugenoEvaluate here and
+// SugenoEvaluateFast (sugeno_fast.h) share, so that the two paths cannot drift apart. Each is the
+// exact arithmetic both paths had before (same operations, same order), so outputs are unchanged.
+namespace sugeno_internal {
+
+// What every evaluation checks before it reads an array: the structure (CheckSugenoStructure),
+// then every input x_i finite (kNonFiniteInput otherwise).
+template <typename T>
+SugenoStatus CheckSugenoCall(const SugenoView<T>& model, const T* x) {
+  const SugenoStatus structure = CheckSugenoStructure(model);
+  if (structure != SugenoStatus::kOk) return structure;
+  for (std::size_t i = 0; i < model.num_inputs; ++i) {
+    if (!IsFiniteScalar(x[i])) return SugenoStatus::kNonFiniteInput;
+  }
+  return SugenoStatus::kOk;
+}
+
+// Layer 2, eq. (12) in log space, for grid rule `rule`: l_r = sum_i log mu_{r,i}. log_mu holds
+// the log-memberships of all num_mfs MFs in input order; the mixed-radix digits of r are peeled
+// last input first, so the terms are added from the last input to the first.
+template <typename T>
+T GridRuleLogStrength(const std::size_t* mf_counts, std::size_t num_inputs, std::size_t num_mfs,
+                      const T* log_mu, std::size_t rule) {
+  T l = T(0);
+  std::size_t rest = rule;
+  std::size_t base = num_mfs;  // one past the MFs of input i
+  for (std::size_t i = num_inputs; i-- > 0;) {
+    const std::size_t m = mf_counts[i];
+    base -= m;
+    l += log_mu[base + rest % m];
+    rest /= m;
+  }
+  return l;
+}
+
+// Layer 3, eq. (13), up to its division: replaces each log firing strength l_r in wbar (num_rules
+// of them) by shifted_exp(l_r - max_k l_k) = w_r / max_k w_k and writes their sum to *sum. The
+// largest term is exp(0) = 1, so the sum is in [1, num_rules]; when it is not (overflow, NaN),
+// returns kNonFinite and leaves *sum unwritten. shifted_exp is exp, or in the fast path an exp
+// that skips arguments whose exp rounds to 0 anyway.
+template <typename T, typename ShiftedExp>
+SugenoStatus ExpRelativeToLargest(T* wbar, std::size_t num_rules, ShiftedExp shifted_exp, T* sum) {
+  using U = ScalarPartType<T>;
+  T l_max = wbar[0];
+  for (std::size_t r = 1; r < num_rules; ++r) {
+    if (ScalarPart(wbar[r]) > ScalarPart(l_max)) l_max = wbar[r];
+  }
+  T total = T(0);
+  for (std::size_t r = 0; r < num_rules; ++r) {
+    wbar[r] = shifted_exp(wbar[r] - l_max);
+    total += wbar[r];
+  }
+  if (!IsFiniteScalar(total) || !(ScalarPart(total) >= U(1))) return SugenoStatus::kNonFinite;
+  *sum = total;
+  return SugenoStatus::kOk;
+}
+
+// Layers 4-5, eqs. (14)-(15): y = sum_r wbar_r f_r with f_r = q_r + sum_i p_{r,i} z_i, added rule
+// by rule and, within f_r, input by input. Writes y to *output and returns kOk, or returns
+// kNonFinite (consequents beyond the limits in the header comment) and leaves *output untouched.
+template <typename T>
+SugenoStatus WeightedConsequentSum(const SugenoView<T>& model, const T* z, const T* wbar,
+                                   T* output) {
+  const std::size_t n = model.num_inputs;
+  const std::size_t stride = SugenoConsequentStride(n);
+  T y = T(0);
+  for (std::size_t r = 0; r < model.num_rules; ++r) {
+    // Layer 4, eq. (14).
+    const T* p = model.consequents + r * stride;
+    T f = p[n];
+    for (std::size_t i = 0; i < n; ++i) f += p[i] * z[i];
+    // Layer 5, eq. (15).
+    y += wbar[r] * f;
+  }
+  if (!IsFiniteScalar(y)) return SugenoStatus::kNonFinite;
+  *output = y;
+  return SugenoStatus::kOk;
+}
+
+}  // namespace sugeno_internal
+
 // Views into a workspace filled by SugenoFiringStrengths or SugenoEvaluate.
 template <typename T>
 constexpr const T* SugenoScaledInputs(const SugenoView<T>& /*model*/, const T* workspace) {
@@ -210,13 +291,10 @@ template <typename T>
 SugenoStatus SugenoFiringStrengths(const SugenoView<T>& model, const T* x, T* workspace) {
   using std::exp;
   using U = ScalarPartType<T>;
-  const SugenoStatus structure = CheckSugenoStructure(model);
-  if (structure != SugenoStatus::kOk) return structure;
+  const SugenoStatus checked = sugeno_internal::CheckSugenoCall(model, x);
+  if (checked != SugenoStatus::kOk) return checked;
   const std::size_t n = model.num_inputs;
   const std::size_t num_rules = model.num_rules;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!IsFiniteScalar(x[i])) return SugenoStatus::kNonFiniteInput;
-  }
   T* z = workspace;
   T* wbar = workspace + n;
   T* log_mu = workspace + n + num_rules;
@@ -244,34 +322,20 @@ SugenoStatus SugenoFiringStrengths(const SugenoView<T>& model, const T* x, T* wo
 
   // Layer 2, eq. (12) in log space: l_r = sum_i log mu_{r,i}, kept in the wbar slots for now.
   for (std::size_t r = 0; r < num_rules; ++r) {
-    T l = T(0);
     if (model.partition == Partition::kScatter) {
+      T l = T(0);
       for (std::size_t i = 0; i < n; ++i) l += log_mu[i * num_rules + r];
+      wbar[r] = l;
     } else {
-      // Peel the mixed-radix digits of r, last input first.
-      std::size_t rest = r;
-      std::size_t base = k;  // one past the MFs of input i
-      for (std::size_t i = n; i-- > 0;) {
-        const std::size_t m = model.mf_counts[i];
-        base -= m;
-        l += log_mu[base + rest % m];
-        rest /= m;
-      }
+      wbar[r] = sugeno_internal::GridRuleLogStrength(model.mf_counts, n, k, log_mu, r);
     }
-    wbar[r] = l;
   }
 
   // Layer 3, eq. (13), normalised by the largest firing strength.
-  T l_max = wbar[0];
-  for (std::size_t r = 1; r < num_rules; ++r) {
-    if (ScalarPart(wbar[r]) > ScalarPart(l_max)) l_max = wbar[r];
-  }
   T sum = T(0);
-  for (std::size_t r = 0; r < num_rules; ++r) {
-    wbar[r] = exp(wbar[r] - l_max);
-    sum += wbar[r];
-  }
-  if (!IsFiniteScalar(sum) || !(ScalarPart(sum) >= U(1))) return SugenoStatus::kNonFinite;
+  const SugenoStatus shifted = sugeno_internal::ExpRelativeToLargest(
+      wbar, num_rules, [](const T& t) { return exp(t); }, &sum);
+  if (shifted != SugenoStatus::kOk) return shifted;
   for (std::size_t r = 0; r < num_rules; ++r) wbar[r] /= sum;
   return SugenoStatus::kOk;
 }
@@ -283,22 +347,9 @@ template <typename T>
 SugenoStatus SugenoEvaluate(const SugenoView<T>& model, const T* x, T* workspace, T* output) {
   const SugenoStatus status = SugenoFiringStrengths(model, x, workspace);
   if (status != SugenoStatus::kOk) return status;
-  const std::size_t n = model.num_inputs;
-  const std::size_t stride = SugenoConsequentStride(n);
-  const T* z = workspace;
-  const T* wbar = workspace + n;
-  T y = T(0);
-  for (std::size_t r = 0; r < model.num_rules; ++r) {
-    // Layer 4, eq. (14).
-    const T* p = model.consequents + r * stride;
-    T f = p[n];
-    for (std::size_t i = 0; i < n; ++i) f += p[i] * z[i];
-    // Layer 5, eq. (15).
-    y += wbar[r] * f;
-  }
-  if (!IsFiniteScalar(y)) return SugenoStatus::kNonFinite;
-  *output = y;
-  return SugenoStatus::kOk;
+  return sugeno_internal::WeightedConsequentSum(model, SugenoScaledInputs(model, workspace),
+                                                SugenoNormalizedFiringStrengths(model, workspace),
+                                                output);
 }
 
 // The least-squares regressor row of the consequents for a workspace filled by

@@ -17,7 +17,9 @@
 // input gives a finite output or SugenoStatus::kNonFinite, never inf or NaN. That needs every
 // reciprocal finite and > 0, which SugenoReciprocalsMatch checks; a model with a width or scale
 // whose reciprocal is not a normal number (e.g. a denormal sigma), or with a bell MF, has no
-// reciprocals (ComputeSugenoReciprocals returns false) and stays on SugenoEvaluate.
+// reciprocals (ComputeSugenoReciprocals returns false) and stays on SugenoEvaluate. The steps
+// that do not involve a reciprocal are sugeno.h's own (namespace sugeno_internal): the checks of
+// the call, the grid rules' sums of eq. (12), the exps and sum of eq. (13) and eqs. (14)-(15).
 //
 // The trainer does not use this file: its models are fitted, and checked byte for byte in CI,
 // with sugeno.h alone. Memory: the reciprocals belong to the caller (constexpr tables in generated
@@ -137,15 +139,11 @@ SugenoStatus SugenoEvaluateFast(const SugenoView<T>& model, const SugenoReciproc
   using std::exp;
   using sugeno_fast_internal::GaussianLogMembershipInv;
   static_assert(std::is_floating_point<T>::value, "float or double");
-  if (CheckSugenoStructure(model) != SugenoStatus::kOk || rec.inv_scales == nullptr ||
-      rec.inv_widths == nullptr) {
-    return SugenoStatus::kInvalidModel;
-  }
+  if (rec.inv_scales == nullptr || rec.inv_widths == nullptr) return SugenoStatus::kInvalidModel;
+  const SugenoStatus checked = sugeno_internal::CheckSugenoCall(model, x);
+  if (checked != SugenoStatus::kOk) return checked;
   const std::size_t n = model.num_inputs;
   const std::size_t num_rules = model.num_rules;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!IsFinite(x[i])) return SugenoStatus::kNonFiniteInput;
-  }
   T* z = workspace;
   T* wbar = workspace + n;
   T* log_mu = workspace + n + num_rules;  // grid partition only
@@ -182,47 +180,22 @@ SugenoStatus SugenoEvaluateFast(const SugenoView<T>& model, const SugenoReciproc
       }
     }
     for (std::size_t r = 0; r < num_rules; ++r) {
-      // The mixed-radix digits of r, last input first (sugeno.h's rule order).
-      T l = T(0);
-      std::size_t rest = r;
-      std::size_t base = k;
-      for (std::size_t i = n; i-- > 0;) {
-        const std::size_t m = model.mf_counts[i];
-        base -= m;
-        l += log_mu[base + rest % m];
-        rest /= m;
-      }
-      wbar[r] = l;
+      wbar[r] = sugeno_internal::GridRuleLogStrength(model.mf_counts, n, k, log_mu, r);
     }
   }
 
-  // Layer 3, Eq. (13), normalised by the largest firing strength: the largest term is exp(0) = 1.
-  T l_max = wbar[0];
-  for (std::size_t r = 1; r < num_rules; ++r) {
-    if (wbar[r] > l_max) l_max = wbar[r];
-  }
+  // Layer 3, Eq. (13), normalised by the largest firing strength (as in SugenoFiringStrengths),
+  // with one division: exp is skipped where it would round to 0 anyway.
   T sum = T(0);
-  for (std::size_t r = 0; r < num_rules; ++r) {
-    const T t = wbar[r] - l_max;
-    wbar[r] = t < sugeno_fast_internal::kExpZeroBelow<T> ? T(0) : exp(t);
-    sum += wbar[r];
-  }
-  if (!IsFinite(sum) || !(sum >= T(1))) return SugenoStatus::kNonFinite;
+  const SugenoStatus shifted = sugeno_internal::ExpRelativeToLargest(
+      wbar, num_rules,
+      [](T t) { return t < sugeno_fast_internal::kExpZeroBelow<T> ? T(0) : exp(t); }, &sum);
+  if (shifted != SugenoStatus::kOk) return shifted;
   const T inv_sum = T(1) / sum;
+  for (std::size_t r = 0; r < num_rules; ++r) wbar[r] *= inv_sum;
 
-  // Layers 4-5, eqs. (14)-(15).
-  const std::size_t stride = SugenoConsequentStride(n);
-  T y = T(0);
-  for (std::size_t r = 0; r < num_rules; ++r) {
-    wbar[r] *= inv_sum;
-    const T* p = model.consequents + r * stride;
-    T f = p[n];
-    for (std::size_t i = 0; i < n; ++i) f += p[i] * z[i];
-    y += wbar[r] * f;
-  }
-  if (!IsFinite(y)) return SugenoStatus::kNonFinite;
-  *output = y;
-  return SugenoStatus::kOk;
+  // Layers 4-5, eqs. (14)-(15), as in SugenoEvaluate.
+  return sugeno_internal::WeightedConsequentSum(model, z, wbar, output);
 }
 
 }  // namespace anfis::runtime
