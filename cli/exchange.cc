@@ -1,6 +1,9 @@
-// anfis export --to fis|fll <model.json> -o <file>: the model as a static Sugeno system in the
-// other tool's format; what the format cannot hold (input scaling, folded in; observer lags and
-// recurrence; provenance) is listed on stderr and as comments in the file.
+// anfis export --to fis|fll <model.json> -o <file> [--ranges-from <log.csv> ...]: the model as a
+// static Sugeno system in the other tool's format; what the format cannot hold (input scaling,
+// folded in; observer lags and recurrence; provenance) is listed on stderr and as comments in the
+// file. The input ranges written are the span of an observer's regressors over the series-parallel
+// rows of the given logs (core/observer_data.h; e.g. its training logs), else the MFs' c +- 3 sigma
+// hull (core/imex/static_model.h).
 //
 // anfis import <file.fis|.fll> -o <model.json> [--observer <signal> ...]: a static model, or with
 // --observer one wrapped as a dedicated observer (each input a regressor: from --regressors, or
@@ -8,6 +11,7 @@
 // an observer's inputs), ready for `anfis emit`. The output file is written atomically and only
 // when the model is valid.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <memory>
@@ -18,6 +22,7 @@
 #include "anfis/core/imex/fis_format.h"
 #include "anfis/core/imex/fll_format.h"
 #include "anfis/core/model_json.h"
+#include "anfis/core/observer_data.h"
 #include "exchange_command.h"
 
 namespace anfis::cli {
@@ -37,18 +42,52 @@ struct ExportArgs {
   std::string model;
   std::string to;
   std::string out;
+  std::vector<std::string> ranges_from;
   bool quiet = false;
 };
+
+// The span of each regressor of an observer model over the series-parallel rows of `logs`.
+std::vector<std::pair<double, double>> DataRanges(const AnfisModel& model,
+                                                  const std::vector<std::string>& logs,
+                                                  size_t* rows) {
+  if (model.kind() != ModelKind::kObserver) {
+    throw Error("--ranges-from", "\"" + model.name() +
+                                     "\" is a static model: only an observer's regressors name "
+                                     "the log columns to take ranges from");
+  }
+  const SeriesParallelData d =
+      MakeSeriesParallelData(model.output(), ModelRegressors(model), ReadLogs(logs));
+  std::vector<std::pair<double, double>> ranges;
+  for (size_t i = 0; i < d.data.num_inputs; ++i) {
+    double lo = d.data.X(0, i), hi = lo;
+    for (size_t k = 1; k < d.data.num_rows; ++k) {
+      lo = std::min(lo, d.data.X(k, i));
+      hi = std::max(hi, d.data.X(k, i));
+    }
+    ranges.emplace_back(lo, hi);
+  }
+  *rows = d.data.num_rows;
+  return ranges;
+}
 
 void RunExport(const ExportArgs& a) {
   const AnfisModel model = LoadModel(a.model);
   const std::string format = FormatOf(a.to, a.out, "--to");
+  imex::ExportOptions options;
+  size_t rows = 0;
+  if (!a.ranges_from.empty()) options.input_ranges = DataRanges(model, a.ranges_from, &rows);
   const std::vector<std::string> dropped = format == "fis"
-                                               ? imex::WriteFisFile(model, a.out).dropped
-                                               : imex::WriteFllFile(model, a.out).dropped;
+                                               ? imex::WriteFisFile(model, a.out, options).dropped
+                                               : imex::WriteFllFile(model, a.out, options).dropped;
   if (a.quiet) return;
   std::fprintf(stderr, "export: %s -> %s (%s)\n", a.model.c_str(), a.out.c_str(),
                format == "fis" ? "MATLAB .fis" : "fuzzylite FLL");
+  if (a.ranges_from.empty()) {
+    std::fprintf(stderr, "export: input ranges: the MFs' centre +- 3 widths (no --ranges-from)\n");
+  } else {
+    std::fprintf(stderr, "export: input ranges: the span of %zu rows of %zu log(s)\n", rows,
+                 a.ranges_from.size());
+  }
   for (const std::string& d : dropped) std::fprintf(stderr, "export: left out: %s\n", d.c_str());
 }
 
@@ -166,6 +205,10 @@ void RegisterExport(CLI::App& app) {
   cmd->add_option("-o,--out", args->out, "output file (.fis or .fll)")->required();
   cmd->add_option("--to", args->to, "format (default: from the output's extension)")
       ->check(CLI::IsMember({"fis", "fll"}));
+  cmd->add_option("--ranges-from", args->ranges_from,
+                  "observer models: write as input ranges the span of the regressors over these "
+                  "logs (e.g. the training logs); default: the MFs' centre +- 3 widths")
+      ->delimiter(',');
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   cmd->callback([args]() { RunExport(*args); });
 }

@@ -4,6 +4,8 @@
 // clear error with the file's line, a non-zero exit and no output file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -12,6 +14,7 @@
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/imex/static_model.h"
 #include "anfis/core/model_json.h"
+#include "anfis/core/observer_data.h"
 #include "anfis/core/random.h"
 #include "cli_runner.h"
 
@@ -143,6 +146,49 @@ TEST_F(ExchangeCliTest, BadInputIsAnErrorWithItsLineAndWritesNothing) {
                   " --observer h1_cm --regressors self:1,h2_cm:0,h2_cm:1,u1_pct:1,u2_pct:1")
                 .exit_code,
             0);
+}
+
+// --ranges-from: the Range lines are the span of the observer's regressors over the logs (what
+// Octave's evalfis accepts, and where the model is meant to work), the default the MF hull.
+TEST_F(ExchangeCliTest, RangesFromLogsAreTheSpanOfTheRegressors) {
+  const std::string log = "data/openloop-test-seed201.csv";
+  const CliOutcome e =
+      Anfis("export models/observers/x31.json -o " + Path("x31.fis") + " --ranges-from " + log);
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_NE(e.err.find("input ranges: the span of"), std::string::npos) << e.err;
+  const AnfisModel x31 = LoadModel("models/observers/x31.json");
+  const SeriesParallelData d =
+      MakeSeriesParallelData(x31.output(), ModelRegressors(x31), ReadLogs({log}));
+  const std::string text = ReadFile(Path("x31.fis"));
+  size_t at = 0;
+  for (size_t i = 0; i < x31.num_inputs(); ++i) {
+    double lo = d.data.X(0, i), hi = lo;
+    for (size_t k = 0; k < d.data.num_rows; ++k) {
+      lo = std::min(lo, d.data.X(k, i));
+      hi = std::max(hi, d.data.X(k, i));
+    }
+    at = text.find("Range=[", at);
+    ASSERT_NE(at, std::string::npos) << "input " << i;
+    double lo_file = 0, hi_file = 0;
+    ASSERT_EQ(std::sscanf(text.c_str() + at, "Range=[%lf %lf]", &lo_file, &hi_file), 2);
+    EXPECT_EQ(lo_file, lo) << x31.inputs()[i].name;
+    EXPECT_EQ(hi_file, hi) << x31.inputs()[i].name;
+    ++at;
+  }
+  // u1[k-1] spans 0 ... 100 % on the rig; the MF hull of the default does not reach 0.
+  ASSERT_EQ(Anfis("export models/observers/x31.json -q -o " + Path("hull.fis")).exit_code, 0);
+  EXPECT_NE(ReadFile(Path("hull.fis")), text);
+
+  const CliOutcome static_model = Anfis("export models/examples/static_grid.json -o " +
+                                        Path("s.fis") + " --ranges-from " + log);
+  EXPECT_EQ(static_model.exit_code, 1);
+  EXPECT_NE(static_model.err.find("--ranges-from"), std::string::npos) << static_model.err;
+  EXPECT_FALSE(fs::exists(Path("s.fis")));
+  const CliOutcome missing = Anfis("export models/observers/x31.json -o " + Path("m.fis") +
+                                   " --ranges-from " + Path("no-such-log.csv"));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("no-such-log.csv"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(Path("m.fis")));
 }
 
 }  // namespace

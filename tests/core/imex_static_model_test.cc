@@ -8,10 +8,13 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "anfis/core/anfis_model.h"
 #include "anfis/core/error.h"
+#include "anfis/core/imex/fis_format.h"
+#include "anfis/core/imex/fll_format.h"
 #include "anfis/core/imex/static_model.h"
 #include "anfis/core/random.h"
 #include "imex_test_support.h"
@@ -178,6 +181,35 @@ TEST(InputRanges, HandBuiltModel) {
   const auto r = InputRanges(s);
   EXPECT_EQ(r.at(0).first, -5.0);
   EXPECT_EQ(r.at(0).second, 6.0);
+}
+
+TEST(ExportRanges, GivenRangesAreCheckedAndWrittenElseTheHull) {
+  AnfisModel m = AnfisModel::Grid({{"a", "", 0}, {"b", "", 0}}, {1, 1});
+  m.set_name("m");
+  m.set_output("y");
+  m.set_mf(0, 0, MembershipFunction::Gaussian(0.0, 1.0));
+  m.set_mf(1, 0, MembershipFunction::Gaussian(5.0, 2.0));
+  EXPECT_EQ(ExportRanges(m, {}), InputRanges(m));
+  const std::vector<std::pair<double, double>> given = {{-0.5, 0.25}, {4.0, 4.0}};
+  EXPECT_EQ(ExportRanges(m, {given}), given);
+  // Written as given (a zero-width range is widened by one ulp each way: .fis needs lo < hi).
+  const std::string fis = WriteFis(m, {given}).text;
+  EXPECT_NE(fis.find("Range=[-0.5 0.25]"), std::string::npos) << fis;
+  EXPECT_NE(fis.find("Range=[3.9999999999999996 4.0000000000000009]"), std::string::npos) << fis;
+  EXPECT_NE(WriteFll(m, {given}).text.find("range: -0.5 0.25"), std::string::npos);
+
+  ExpectError([&] { ExportRanges(m, {{{0.0, 1.0}}}); }, "input_ranges", "2 inputs");
+  ExpectError(
+      [&] {
+        ExportRanges(m, {{{0.0, 1.0}, {2.0, 1.0}}});
+      },
+      "input_ranges/1", "\"b\" must be finite with min <= max");
+  ExpectError(
+      [&] {
+        ExportRanges(m, {{{0.0, INFINITY}, {0.0, 1.0}}});
+      },
+      "input_ranges/0", "finite");
+  ExpectError([&] { WriteFis(m, {{{NAN, 1.0}, {0.0, 1.0}}}); }, "input_ranges/0", "finite");
 }
 
 }  // namespace

@@ -613,7 +613,7 @@ FisImport BuildModel(const std::string& name, const std::vector<Variable>& input
 
 }  // namespace
 
-FisExport WriteFis(const AnfisModel& model) {
+FisExport WriteFis(const AnfisModel& model, const ExportOptions& options) {
   StaticModel sm = ToStaticModel(model);
   const AnfisModel& m = sm.model;
   FisExport out{"", std::move(sm.dropped)};
@@ -654,7 +654,7 @@ FisExport WriteFis(const AnfisModel& model) {
   t += "AggMethod='sum'\n";
   t += "DefuzzMethod='wtaver'\n";
 
-  std::vector<std::pair<double, double>> ranges = InputRanges(m);
+  std::vector<std::pair<double, double>> ranges = ExportRanges(m, options);
   for (auto& range : ranges) range = SaneRange(range.first, range.second);
   for (size_t i = 0; i < n; ++i) {
     t += "\n[Input" + std::to_string(i + 1) + "]\n";
@@ -684,8 +684,9 @@ FisExport WriteFis(const AnfisModel& model) {
   return out;
 }
 
-FisExport WriteFisFile(const AnfisModel& model, const std::string& path) {
-  FisExport out = WriteFis(model);
+FisExport WriteFisFile(const AnfisModel& model, const std::string& path,
+                       const ExportOptions& options) {
+  FisExport out = WriteFis(model, options);
   WriteFileAtomically(path, out.text);
   return out;
 }

@@ -601,7 +601,7 @@ class FllReader {
 
 }  // namespace
 
-FllExport WriteFll(const AnfisModel& model) {
+FllExport WriteFll(const AnfisModel& model, const ExportOptions& options) {
   StaticModel s = ToStaticModel(model);
   const AnfisModel& m = s.model;
   FllExport out;
@@ -627,7 +627,7 @@ FllExport WriteFll(const AnfisModel& model) {
     out.dropped.push_back("model name \"" + m.name() + "\": written as \"" + engine + "\"");
   }
 
-  const auto ranges = InputRanges(m);
+  const auto ranges = ExportRanges(m, options);
   const auto y_range = OutputRange(m, ranges);
   std::string t = "# fuzzylite 6.0 FLL written by anfis " + std::string(Version()) + "\n";
   for (const std::string& d : out.dropped) {
@@ -676,8 +676,9 @@ FllExport WriteFll(const AnfisModel& model) {
   return out;
 }
 
-FllExport WriteFllFile(const AnfisModel& model, const std::string& path) {
-  FllExport out = WriteFll(model);
+FllExport WriteFllFile(const AnfisModel& model, const std::string& path,
+                       const ExportOptions& options) {
+  FllExport out = WriteFll(model, options);
   WriteFileAtomically(path, out.text);
   return out;
 }

@@ -1,7 +1,9 @@
 #include "anfis/core/imex/static_model.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "anfis/core/error.h"
 
@@ -77,6 +79,26 @@ std::vector<std::pair<double, double>> InputRanges(const AnfisModel& static_mode
     ranges.emplace_back(lo, hi);
   }
   return ranges;
+}
+
+std::vector<std::pair<double, double>> ExportRanges(const AnfisModel& static_model,
+                                                    const ExportOptions& options) {
+  if (options.input_ranges.empty()) return InputRanges(static_model);
+  const size_t n = static_model.num_inputs();
+  if (options.input_ranges.size() != n) {
+    throw Error("input_ranges", std::to_string(options.input_ranges.size()) +
+                                    " ranges given for a model with " + std::to_string(n) +
+                                    " inputs");
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const auto [lo, hi] = options.input_ranges[i];
+    if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi)) {
+      throw Error("input_ranges/" + std::to_string(i), "the range of input \"" +
+                                                           static_model.inputs()[i].name +
+                                                           "\" must be finite with min <= max");
+    }
+  }
+  return options.input_ranges;
 }
 
 }  // namespace anfis::imex

@@ -19,11 +19,12 @@
 // both). One linear output MF per rule; a grid model writes each input's own MFs and the rules in
 // our grid order (sugeno.h, last input fastest), a scatter model writes num_rules MFs per input and
 // rule r uses MF r everywhere. Every double is written with 17 significant digits ("%.17g",
-// locale-independent), so a model with the identity scaling reads back bit for bit. Ranges: inputs
-// from imex::InputRanges; the output Range is the hull of the rule consequents over the box of
-// input ranges (a bound of y for inputs inside the ranges, since y is a convex combination of
-// them). Names cannot hold a quote (and Octave's readfis stops at a blank), so quotes and blanks in
-// names are written as '_' and listed in `dropped`.
+// locale-independent), so a model with the identity scaling reads back bit for bit. Ranges: the
+// inputs' from imex::ExportRanges (ExportOptions::input_ranges when given, else InputRanges);
+// the output Range is the hull of the rule consequents over the box of input ranges (a bound of y
+// for inputs inside the ranges, since y is a convex combination of them). Names cannot hold a quote
+// (and Octave's readfis stops at a blank), so quotes and blanks in names are written as '_' and
+// listed in `dropped`.
 //
 // Reading builds a valid kStatic model with the identity scaling, named after the system, the
 // input variables and the output variable. Structure: rules that are every combination of one MF
@@ -47,6 +48,7 @@
 #include <vector>
 
 #include "anfis/core/anfis_model.h"
+#include "anfis/core/imex/static_model.h"
 
 namespace anfis::imex {
 
@@ -62,10 +64,11 @@ struct FisImport {
 
 // The .fis text of a valid model (throws Error for an invalid one, or when names cannot be told
 // apart in the file).
-FisExport WriteFis(const AnfisModel& model);
+FisExport WriteFis(const AnfisModel& model, const ExportOptions& options = {});
 // WriteFis, then writes the text atomically (core/atomic_file.h); `path` is left as it was on any
 // failure. Returns the export report.
-FisExport WriteFisFile(const AnfisModel& model, const std::string& path);
+FisExport WriteFisFile(const AnfisModel& model, const std::string& path,
+                       const ExportOptions& options = {});
 
 // Parses .fis text; `source` names it in errors (usually the path).
 FisImport ReadFis(const std::string& text, const std::string& source);

@@ -14,6 +14,7 @@
 // fuzzylite's WeightedAverage of a TakagiSugeno output is sum_r w_r f_r / sum_r w_r with w_r the
 // AlgebraicProduct of the rule's memberships: eqs. (13)-(15). Every number is written with 17
 // significant digits, so a model with the identity scaling round-trips bit for bit.
+// Input ranges come from ExportRanges (static_model.h); fuzzylite does not use them to evaluate.
 //
 // Export goes through ToStaticModel() (static_model.h): the input scaling is folded into the
 // parameters, observer structure and provenance are left out, and names are made ones fuzzylite
@@ -41,6 +42,7 @@
 #include <vector>
 
 #include "anfis/core/anfis_model.h"
+#include "anfis/core/imex/static_model.h"
 
 namespace anfis::imex {
 
@@ -50,9 +52,10 @@ struct FllExport {
 };
 
 // The FLL text of a valid model (throws Error for an invalid one).
-FllExport WriteFll(const AnfisModel& model);
+FllExport WriteFll(const AnfisModel& model, const ExportOptions& options = {});
 // Writes WriteFll(model).text to `path` atomically; returns the same report.
-FllExport WriteFllFile(const AnfisModel& model, const std::string& path);
+FllExport WriteFllFile(const AnfisModel& model, const std::string& path,
+                       const ExportOptions& options = {});
 
 struct FllImport {
   AnfisModel model;                // kStatic, identity scaling, validated

@@ -32,4 +32,19 @@ StaticModel ToStaticModel(const AnfisModel& model);
 // refuses inputs outside it).
 std::vector<std::pair<double, double>> InputRanges(const AnfisModel& static_model);
 
+// What an export writes that the formats require and evaluation ignores.
+struct ExportOptions {
+  // The [min, max] of each input written as its Range / range line, in the inputs' own units:
+  // typically the span of the data the model was trained on (`anfis export --ranges-from`), which
+  // is where the model is meant to be used and what Octave's evalfis will accept. Empty: the
+  // heuristic InputRanges(), which for a wide MF can reach far beyond the operating range.
+  std::vector<std::pair<double, double>> input_ranges;
+};
+
+// The input ranges an export of `static_model` writes: options.input_ranges when given, else
+// InputRanges(). Throws Error at "input_ranges" (or "input_ranges/<i>") unless there is one range
+// per input, each finite with min <= max.
+std::vector<std::pair<double, double>> ExportRanges(const AnfisModel& static_model,
+                                                    const ExportOptions& options);
+
 }  // namespace anfis::imex
