@@ -20,6 +20,12 @@ find_package(CLI11 REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(GTest REQUIRED)
+# The exchange-format cross-checks and the benchmark against fuzzylite (issue 5): fuzzylite 6.0
+# (libfuzzylite-dev ships a pkg-config file, no CMake package) and Octave with the
+# fuzzy-logic-toolkit.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
+find_program(ANFIS_OCTAVE octave-cli REQUIRED)
 if(ANFIS_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  libfuzzylite-dev octave octave-fuzzy-logic-toolkit
 )
 
 missing=()

@@ -4,6 +4,7 @@ add_subdirectory(core)
 add_subdirectory(plant)
 add_subdirectory(trainer)
 add_subdirectory(cli)
+add_subdirectory(interop)
 # The closed-loop FDI validation spec of the default models (docs/fdi.md): every fault identified,
 # no false alarm over the runs and the 24 h campaign, settling and delay bounds. Exit 1 on failure.
 add_test(NAME fdi_closed_loop_validation
