@@ -42,6 +42,7 @@ models: build
 
 bench: build
 	$(BUILD)/bench/anfis_bench_plant
+	$(BUILD)/bench/anfis_bench_interop --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 format:
 	find core runtime plant trainer codegen cli tests bench -name '*.h' -o -name '*.cc' | xargs clang-format -i

@@ -13,11 +13,19 @@
 #include "anfis/core/json_cursor.h"
 #include "anfis/core/model_json.h"
 #include "anfis/core/version.h"
+#include "emit_text.h"
 
 namespace anfis::codegen {
 
 namespace {
 
+using internal::CommentBlock;
+using internal::CommentText;
+using internal::Hex64;
+using internal::JoinItems;
+using internal::JoinNumbers;
+using internal::NumberFormat;
+using internal::ReciprocalsFit;
 using runtime::FdiParameters;
 
 bool IsIdentifier(const std::string& s) {
@@ -47,100 +55,10 @@ bool IsReserved(const std::string& s) {
   return (!s.empty() && s[0] == '_') || s.find("__") != std::string::npos;
 }
 
-// Text from models and configuration made safe for a // comment: a control character would end
-// the comment (or a backslash at a line end continue it into the code).
-std::string CommentText(const std::string& text) {
-  std::string s = text;
-  for (char& c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) c = ' ';
-    if (c == '\\') c = '/';
-  }
-  return s;
-}
-
-// `text` as // comment lines of at most `width` characters (words longer than that stay whole).
-std::string CommentBlock(const std::string& text, std::size_t width = 100) {
-  std::string out, line = "//";
-  std::size_t pos = 0;
-  const std::string t = CommentText(text);
-  while (pos < t.size()) {
-    const std::size_t start = t.find_first_not_of(' ', pos);
-    if (start == std::string::npos) break;
-    std::size_t end = t.find(' ', start);
-    if (end == std::string::npos) end = t.size();
-    const std::string word = t.substr(start, end - start);
-    if (line.size() > 2 && line.size() + 1 + word.size() > width) {
-      out += line + "\n";
-      line = "//";
-    }
-    line += " " + word;
-    pos = end;
-  }
-  return line.size() > 2 ? out + line + "\n" : out;
-}
-
-// A number of the chosen scalar type, printed with max_digits10 digits so it round-trips. A value
-// the type cannot hold (a double beyond FLT_MAX in a float build) is an error, not "inf".
-class NumberFormat {
- public:
-  explicit NumberFormat(Scalar scalar) : scalar_(scalar) {}
-  std::string operator()(double v) const {
-    char buf[64];
-    if (scalar_ == Scalar::kFloat) {
-      const float f = static_cast<float>(v);
-      if (!std::isfinite(f)) {
-        std::snprintf(buf, sizeof buf, "%.17g", v);
-        throw Error("emit --scalar float",
-                    std::string("the value ") + buf + " is not a finite float");
-      }
-      std::snprintf(buf, sizeof buf, "%.*gf", std::numeric_limits<float>::max_digits10,
-                    static_cast<double>(f));
-    } else {
-      if (!std::isfinite(v)) throw Error("emit", "a value to emit is not finite");
-      std::snprintf(buf, sizeof buf, "%.*g", std::numeric_limits<double>::max_digits10, v);
-    }
-    std::string s = buf;
-    // "1" -> "1.0" (or "1.0f") so that every literal is a floating-point literal.
-    const bool has_point = s.find_first_of(".eEn") != std::string::npos;
-    if (!has_point) {
-      if (scalar_ == Scalar::kFloat)
-        s.insert(s.size() - 1, ".0");
-      else
-        s += ".0";
-    }
-    return s;
-  }
-  Scalar scalar() const { return scalar_; }
-  const char* type() const { return scalar_ == Scalar::kFloat ? "float" : "double"; }
-  std::size_t size() const { return scalar_ == Scalar::kFloat ? sizeof(float) : sizeof(double); }
-
- private:
-  Scalar scalar_;
-};
-
 std::string Upper(const std::string& name) {
   std::string s = name;
   if (!s.empty()) s[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])));
   return s;
-}
-
-// Items of an initializer list, `per_line` to a line, without trailing blanks.
-std::string JoinItems(const std::vector<std::string>& items, std::size_t per_line) {
-  std::string s;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    s += i % per_line == 0 ? "\n    " : " ";
-    s += items[i];
-    if (i + 1 < items.size()) s += ",";
-  }
-  return s;
-}
-
-std::string JoinNumbers(const double* v, std::size_t n, const NumberFormat& fmt, int per_line) {
-  std::vector<std::string> items;
-  items.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) items.push_back(fmt(v[i]));
-  return JoinItems(items, static_cast<std::size_t>(per_line));
 }
 
 // Static footprint of one observer's constexpr data in scalar T (sizeof on this host).
@@ -151,29 +69,6 @@ std::size_t ObserverBytes(std::size_t n, std::size_t num_mfs, std::size_t num_co
          (num_mfs * runtime::kMembershipParamStride + 2 * n + num_cons) * sizeof(T) +
          (reciprocals ? (n + num_mfs) * sizeof(T) : 0) + (grid ? n * sizeof(std::size_t) : 0) +
          num_regs * sizeof(runtime::ObserverRegressorRef) + sizeof(runtime::ObserverTable<T>);
-}
-
-// The interpreter's reciprocals (1.0 / scale, 1.0 / sigma) hold in the emitted scalar too: for
-// float, every nearest float of a double reciprocal must be IsReciprocalOf the nearest float of
-// its value, or the float build goes without them (e.g. a sigma below 1 / FLT_MAX).
-bool ReciprocalsFit(const runtime::SugenoView<double>& v,
-                    const runtime::SugenoReciprocals<double>& rec, Scalar scalar) {
-  if (rec.inv_scales == nullptr || rec.inv_widths == nullptr) return false;
-  if (scalar == Scalar::kDouble) return true;  // checked by the set (ObserverTableFits)
-  const auto fits = [](double inverse, double value) {
-    const float f = static_cast<float>(inverse);
-    return std::isfinite(f) && runtime::IsReciprocalOf(f, static_cast<float>(value));
-  };
-  for (std::size_t i = 0; i < v.num_inputs; ++i) {
-    if (!fits(rec.inv_scales[i], v.input_scales[i])) return false;
-  }
-  for (std::size_t k = 0; k < runtime::SugenoNumMfs(v); ++k) {
-    if (!fits(rec.inv_widths[k],
-              v.mf_params[k * runtime::kMembershipParamStride + runtime::kMfWidth])) {
-      return false;
-    }
-  }
-  return true;
 }
 
 const char* SignalEnum(runtime::ObserverSignal s) {
@@ -347,12 +242,6 @@ std::string EmitParameters(const FdiParameters<double>& p, const NumberFormat& f
   s += "  p.sensor_reconfiguration = " + Bool(p.sensor_reconfiguration) + ";\n";
   s += "  return p;\n}\n";
   return s;
-}
-
-std::string Hex64(std::uint64_t v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%016" PRIx64, v);
-  return buf;
 }
 
 }  // namespace

@@ -49,3 +49,6 @@ foreach(_anfis_scalar double float)
            COMMAND codegen_validate_generated models/fdi-validation.json ${_anfis_scalar}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# One model (`anfis emit --model`), compiled and compared with the interpreter.
+include(${CMAKE_CURRENT_SOURCE_DIR}/model_emit.cmake)

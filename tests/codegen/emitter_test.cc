@@ -24,9 +24,12 @@
 #include "anfis/core/fdi_observers.h"
 #include "anfis/core/model_json.h"
 #include "anfis/core/version.h"
+#include "generated_text.h"
 
 namespace anfis::codegen {
 namespace {
+
+using codegen_test::ArrayLiterals;
 
 namespace fs = std::filesystem;
 
@@ -68,30 +71,6 @@ std::uint32_t Bits(float v) {
   std::uint32_t b;
   std::memcpy(&b, &v, sizeof b);
   return b;
-}
-
-// The literals of `inline constexpr <type> <name>[N] = {...};` in the generated text, as written.
-std::vector<std::string> ArrayLiterals(const std::string& text, const std::string& name) {
-  const std::size_t at = text.find(" " + name + "[");
-  if (at == std::string::npos) {
-    ADD_FAILURE() << "no array " << name;
-    return {};
-  }
-  const std::size_t open = text.find('{', at), close = text.find("};", at);
-  const std::size_t count = std::stoul(text.substr(at + name.size() + 2));
-  std::vector<std::string> items;
-  std::string body = text.substr(open + 1, close - open - 1);
-  for (std::size_t pos = 0; pos <= body.size();) {
-    std::size_t comma = body.find(',', pos);
-    if (comma == std::string::npos) comma = body.size();
-    std::string item = body.substr(pos, comma - pos);
-    item.erase(0, item.find_first_not_of(" \n"));
-    item.erase(item.find_last_not_of(" \n") + 1);
-    if (!item.empty()) items.push_back(item);
-    pos = comma + 1;
-  }
-  EXPECT_EQ(items.size(), count) << name;
-  return items;
 }
 
 double ParseDouble(const std::string& literal) {

@@ -1,6 +1,7 @@
 #!/bin/sh
 # Regenerates the golden generated files tests/golden/fdi_tables.h and tests/golden/fdi.cc from
-# the committed default models (models/observers, models/fdi.json; double, namespace anfis_fdi)
+# the committed default models (models/observers, models/fdi.json; double, namespace anfis_fdi),
+# and tests/golden/x23_model.h (`emit --model` of models/observers/x23.json, namespace anfis_model)
 # with the `anfis` of a build folder, after bringing that build up to date. Run it when a change
 # of the emitter or of the models is intended, and review the diff of tests/golden/ before
 # committing: the codegen tests compare every generated file with these byte for byte.
@@ -15,3 +16,4 @@ build=$(cd "$build" && pwd)
 cmake --build "$build" --target anfis
 cd "$root"
 "$build/cli/anfis" emit --models models/observers --fdi models/fdi.json --out tests/golden
+"$build/cli/anfis" emit --model models/observers/x23.json --prefix x23_ --out tests/golden
