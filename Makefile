@@ -8,7 +8,7 @@ GENERATOR   := $(if $(shell command -v ninja 2>/dev/null),-G Ninja,)
 ANFIS       := $(BUILD)/cli/anfis
 JOBS        ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build test demo data models bench format clean
+.PHONY: all deps configure build test demo data models bench firmware format clean
 
 all: build
 
@@ -44,8 +44,13 @@ bench: build
 	$(BUILD)/bench/anfis_bench_plant
 	$(BUILD)/bench/anfis_bench_interop --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
+# Cross-builds the generated FDI for a Cortex-M4F in float and double (firmware/, BENCHMARKS.md):
+# the images and their link-time checks (no heap, no exceptions, stack, flash and RAM bounds).
+firmware: configure
+	cmake --build $(BUILD) --target anfis_firmware
+
 format:
-	find core runtime plant trainer codegen cli tests bench -name '*.h' -o -name '*.cc' | xargs clang-format -i
+	find core runtime plant trainer codegen cli tests bench firmware -name '*.h' -o -name '*.cc' | xargs clang-format -i
 
 clean:
 	rm -rf $(BUILD)

@@ -2,11 +2,14 @@
 // and the FDI configuration plus a thin instantiation of runtime::FdiSystem (codegen/emitter.h).
 // anfis emit --model <m.json> --out <dir>: one model (static, e.g. `anfis import x.fis`, or an
 // observer) as <prefix>model.h, constexpr tables and an inline Evaluate (codegen/model_emitter.h).
+// --c-interface (FDI only): also the C interface over the FDI (codegen/c_interface.h).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 
+#include "anfis/codegen/c_interface.h"
 #include "anfis/codegen/emitter.h"
 #include "anfis/codegen/model_emitter.h"
 #include "anfis/core/error.h"
@@ -27,6 +30,7 @@ struct EmitArgs {
   std::string scalar = "double";
   codegen::EmitOptions options;
   bool quiet = false;
+  bool c_interface = false;
 };
 
 void Run(const EmitArgs& a) {
@@ -51,7 +55,12 @@ void Run(const EmitArgs& a) {
   const FdiConfig config = LoadFdiConfig(a.fdi);
   const FdiObserverSet set =
       FdiObserverSet::Load(a.models, config.sample_time_s, config.band_min_cm, config.band_max_cm);
-  const codegen::EmitSummary sum = codegen::EmitFdi(set, config, options);
+  codegen::EmitSummary sum = codegen::EmitFdi(set, config, options);
+  if (a.c_interface) {
+    for (codegen::EmittedFile& f : codegen::EmitCInterface(sum, config, options)) {
+      sum.files.push_back(std::move(f));
+    }
+  }
   codegen::WriteEmitted(sum, a.out);
   if (!a.quiet) std::printf("%s -> %s\n", sum.BriefReport().c_str(), a.out.c_str());
 }
@@ -86,7 +95,10 @@ void RegisterEmit(CLI::App& app) {
       cmd->add_option("--include-prefix", args->options.include_prefix,
                       "path the .cc uses to include the generated header (not with --model)");
   // --model writes one header: the FDI's inputs and its .cc's include path mean nothing there.
-  model->excludes(models)->excludes(fdi)->excludes(include_prefix);
+  CLI::Option* c_interface = cmd->add_flag(
+      "--c-interface", args->c_interface,
+      "also write the C interface (<prefix>fdi_c.h, <prefix>fdi_c.cc; not with --model)");
+  model->excludes(models)->excludes(fdi)->excludes(include_prefix)->excludes(c_interface);
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   cmd->callback([args, name_space]() {
     args->namespace_given = name_space->count() > 0;

@@ -11,3 +11,4 @@ add_test(NAME fdi_closed_loop_validation
          COMMAND $<TARGET_FILE:anfis> validate --spec models/fdi-validation.json --quiet
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_subdirectory(codegen)
+add_subdirectory(firmware)
