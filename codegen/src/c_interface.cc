@@ -3,7 +3,6 @@
 
 #include <cctype>
 #include <cstdio>
-#include <regex>
 #include <string>
 
 #include "anfis/core/error.h"
@@ -233,6 +232,31 @@ std::string Source(const std::string& banner, const std::string& p, const std::s
   return c;
 }
 
+constexpr std::size_t kNoCapacity = static_cast<std::size_t>(-1);
+
+// Argument `index` (0-based) of the line `using Capacity = ::anfis::runtime::ObserverCapacity<a, b,
+// c, d>;` of the tables header, or kNoCapacity when there is no such line with four decimal
+// arguments.
+std::size_t CapacityArgument(const std::string& text, std::size_t index) {
+  static const std::string kHead = "using Capacity = ::anfis::runtime::ObserverCapacity<";
+  const std::size_t at = text.find(kHead);
+  if (at == std::string::npos) return kNoCapacity;
+  std::size_t pos = at + kHead.size();
+  std::size_t values[4] = {0, 0, 0, 0};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::size_t start = pos;
+    while (pos < text.size() && text[pos] >= '0' && text[pos] <= '9' && pos - start < 9) {
+      values[k] = values[k] * 10 + static_cast<std::size_t>(text[pos] - '0');
+      ++pos;
+    }
+    if (pos == start) return kNoCapacity;
+    const std::string separator = k < 3 ? ", " : ">;";
+    if (text.compare(pos, separator.size(), separator) != 0) return kNoCapacity;
+    pos += separator.size();
+  }
+  return values[index];
+}
+
 }  // namespace
 
 std::size_t StateBytesBound(std::size_t scalar_bytes, std::size_t max_lag, std::size_t rewind) {
@@ -257,14 +281,10 @@ std::vector<EmittedFile> EmitCInterface(const EmitSummary& fdi, const FdiConfig&
   }
   if (tables == nullptr)
     throw Error("C interface", "no " + tables_name + " among the emitted files");
-  // The capacity the emitter fitted to the observers (emitter.h: `Capacity`).
-  std::smatch match;
-  static const std::regex kCapacity(
-      R"(using Capacity = ::anfis::runtime::ObserverCapacity<(\d+), (\d+), (\d+), (\d+)>;)");
-  if (!std::regex_search(tables->contents, match, kCapacity)) {
-    throw Error("C interface", tables_name + " declares no Capacity");
-  }
-  const std::size_t max_lag = std::stoul(match[4].str());
+  // The capacity the emitter fitted to the observers (emitter.h: `Capacity`), read by hand: not
+  // std::regex, inside which GCC 12 warns under the sanitizers (an error with -Werror).
+  const std::size_t max_lag = CapacityArgument(tables->contents, 3);
+  if (max_lag == kNoCapacity) throw Error("C interface", tables_name + " declares no Capacity");
   const bool is_float = options.scalar == Scalar::kFloat;
   const std::size_t state_bytes = StateBytesBound(is_float ? sizeof(float) : sizeof(double),
                                                   max_lag, config.params.mmo_rewind_samples);
