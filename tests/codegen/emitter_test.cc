@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "anfis/codegen/c_interface.h"
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
 #include "anfis/core/fdi_config.h"
@@ -584,6 +585,51 @@ TEST_F(EmitterTest, WriteEmittedCreatesTheFolderAndWritesEveryFile) {
 }
 
 // The pipeline's model errors (FdiObserverSet, before any emission) name the file and the field.
+// The C interface (c_interface.h): deterministic, sized from the capacity in the tables header,
+// and an error when that header is missing or declares no capacity.
+TEST_F(EmitterTest, CInterfaceIsSizedFromTheTablesCapacity) {
+  EmitOptions options;
+  options.file_prefix = "p_";
+  const EmitSummary fdi = EmitFdi(set_, config_, options);
+  const std::vector<EmittedFile> c = EmitCInterface(fdi, config_, options);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].name, "p_fdi_c.h");
+  EXPECT_EQ(c[1].name, "p_fdi_c.cc");
+  const std::vector<EmittedFile> again =
+      EmitCInterface(EmitFdi(set_, config_, options), config_, options);
+  EXPECT_EQ(again[0].contents, c[0].contents);
+  EXPECT_EQ(again[1].contents, c[1].contents);
+  // The committed observers' largest lag is 3 (x23: h3[k-3]); the header reserves the bound.
+  const std::string tables =
+      fdi.files[0].name == "p_fdi_tables.h" ? fdi.files[0].contents : fdi.files[1].contents;
+  ASSERT_NE(tables.find("ObserverCapacity<7, 63, 9, 3>;"), std::string::npos);
+  const std::size_t bytes = StateBytesBound(sizeof(double), 3, config_.params.mmo_rewind_samples);
+  EXPECT_NE(c[0].contents.find("#define ANFIS_FDI_STATE_BYTES " + std::to_string(bytes) + "u"),
+            std::string::npos)
+      << c[0].contents;
+  // A longer lag needs more state.
+  EXPECT_GT(StateBytesBound(sizeof(double), 4, config_.params.mmo_rewind_samples), bytes);
+  EXPECT_LT(StateBytesBound(sizeof(float), 3, config_.params.mmo_rewind_samples), bytes);
+
+  EmitSummary no_tables = fdi;
+  for (EmittedFile& f : no_tables.files) f.name = "other_" + f.name;
+  EXPECT_THROW(EmitCInterface(no_tables, config_, options), Error);
+  for (const char* broken : {"ObserverCapacity<7, 63, 9, >;", "ObserverCapacity<7, 63, 9, 3 >;",
+                             "ObserverCapacity<7, 63, 9>;", "ObserverCapacity<x, 63, 9, 3>;"}) {
+    EmitSummary bad = fdi;
+    for (EmittedFile& f : bad.files) {
+      const std::size_t at = f.contents.find("ObserverCapacity<7, 63, 9, 3>;");
+      if (at != std::string::npos) f.contents.replace(at, 30, broken);
+    }
+    try {
+      EmitCInterface(bad, config_, options);
+      ADD_FAILURE() << "no error for " << broken;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("declares no Capacity"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(EmitterTest, MissingOrWrongModelsAreClearErrors) {
   const fs::path dir =
       fs::temp_directory_path() / ("anfis_codegen_bad_" + std::to_string(::getpid()));
