@@ -17,6 +17,11 @@ heldout=(data/openloop-test-seed201.csv data/closedloop-no-fault.csv
          data/closedloop-stuck-at-minimum.csv data/closedloop-stuck-at-maximum.csv
          data/closedloop-stuck-at-last-position.csv data/closedloop-controller-failure.csv)
 
+# The processor kind these models were trained on (scripts/check-models.sh compares byte for byte
+# only on the same kind).
+{ echo "# written by scripts/make-models.sh: the processor kind these observers were trained on"
+  "$(dirname "$0")/cpu-platform.sh"; } > "$out/platform.txt"
+
 "$anfis" search --config models/observers.json --log "${train[@]}" --check "${check[@]}" \
   --out "$out" "${quiet[@]}"
 "$anfis" train --config "$out/spec.json" --log "${train[@]}" --check "${check[@]}" \
