@@ -32,6 +32,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AnfisHelpers)
+include(AnfisGenerated)
 
 enable_testing()
 
@@ -40,6 +41,8 @@ add_subdirectory(core)
 add_subdirectory(plant)
 add_subdirectory(trainer)
 add_subdirectory(codegen)
+add_subdirectory(report)
+add_subdirectory(validation)
 add_subdirectory(cli)
 add_subdirectory(tests)
 if(ANFIS_BUILD_BENCH)

@@ -50,7 +50,7 @@ firmware: configure
 	cmake --build $(BUILD) --target anfis_firmware
 
 format:
-	find core runtime plant trainer codegen cli tests bench firmware -name '*.h' -o -name '*.cc' | xargs clang-format -i
+	find core runtime plant trainer codegen report validation cli tests bench firmware -name '*.h' -o -name '*.cc' | xargs clang-format -i
 
 clean:
 	rm -rf $(BUILD)

@@ -6,19 +6,18 @@
 //     runtime::SugenoEvaluate over the model's std::vector tables with a reused workspace, and
 //     runtime::SugenoEvaluateFast over the same tables with the reciprocals (what the FDI's
 //     interpreter runs);
-//   - the generated code (`anfis emit --model`, bench/interop.cmake) in double and float;
+//   - the generated code (`anfis emit --model`, bench/CMakeLists.txt) in double and float;
 //   - a hand-written fused loop: per rule one pass over the inputs, one exp, y = sum w f / sum w.
 // The model: models/examples/mackey_glass_scatter20.json, 3 inputs, 20 rules, scatter partition,
 // Gaussian MFs, trained by `anfis fit` on Jang's Mackey-Glass data
 // (scripts/make-bench-model.sh). Inputs: a rule drawn uniformly, then each input at that rule's
-// MF centre plus a normal deviate of its width, within the training range (core/random.h, fixed
-// seed), so the rules fire.
-// Before timing, the outputs of fuzzylite, every interpreter, the generated double code and the
-// fused loop are checked against AnfisModel::Evaluate on all 10^6 vectors to 1e-12 relative to
-// the size of the terms of eq. (15), sum_r wbar_r |f_r| (the program exits with a message if not;
-// the plain relative difference to |y| is printed as well); float's largest error is a counter.
-// After the run a table of the medians (or the single runs) gives ns/eval and the ratios fuzzylite
-// / generated and generated / fused. Run from the repository root.
+// MF centre plus a normal deviate of its width, within the training range (core/util/random.h,
+// fixed seed), so the rules fire. Before timing, the outputs of fuzzylite, every interpreter, the
+// generated double code and the fused loop are checked against AnfisModel::Evaluate on all 10^6
+// vectors to 1e-12 relative to the size of the terms of eq. (15), sum_r wbar_r |f_r| (the program
+// exits with a message if not; the plain relative difference to |y| is printed as well); float's
+// largest error is a counter. After the run a table of the medians (or the single runs) gives
+// ns/eval and the ratios fuzzylite / generated and generated / fused. Run from the repository root.
 #include <benchmark/benchmark.h>
 #include <fl/Headers.h>
 
@@ -32,10 +31,10 @@
 #include <utility>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
 #include "anfis/core/imex/fll_format.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/random.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/random.h"
 #include "anfis/runtime/sugeno.h"
 #include "anfis/runtime/sugeno_fast.h"
 #include "mg_float_model.h"  // generated, float, namespace bench_mg_float

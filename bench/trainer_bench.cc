@@ -1,7 +1,7 @@
 // Trainer speed and accuracy (trainer/): Jang's Mackey-Glass set-up (2 MFs per input, 16 rules)
 // with Gaussian and bell MFs, the Ceres and Jang premise steps; and one hybrid iteration on
 // N = 10^3 ... 10^6 samples with 20 rules and 4 inputs. Run from the repository root (the data
-// are read from ../shared/benchmarks/mackey-glass/). Counters: train / check RMSE, iterations,
+// are read from data/benchmarks/mackey-glass/). Counters: train / check RMSE, iterations,
 // peak resident memory (MB, process-wide maximum so far). BM_PremiseJacobian: samples/s of the
 // premise Jacobian, analytic against autodiff.
 #include <benchmark/benchmark.h>
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/random.h"
+#include "anfis/core/util/random.h"
 #include "anfis/trainer/hybrid_trainer.h"
 #include "anfis/trainer/initialization.h"
 #include "anfis/trainer/least_squares.h"
@@ -53,7 +53,7 @@ struct MackeyGlass {
   Dataset train, check;
   bool ok = false;
   MackeyGlass() {
-    const std::string dir = "../shared/benchmarks/mackey-glass/";
+    const std::string dir = "data/benchmarks/mackey-glass/";
     ok = ReadSet(dir + "jang-example4-data.trn", &train) &&
          ReadSet(dir + "jang-example4-data.chk", &check);
   }
@@ -73,7 +73,7 @@ MembershipKind KindOf(int64_t arg) {
 void BM_MackeyGlassTrain(benchmark::State& state) {
   const MackeyGlass& mg = Data();
   if (!mg.ok) {
-    state.SkipWithError("../shared/benchmarks/mackey-glass/ not found (run from the repo root)");
+    state.SkipWithError("data/benchmarks/mackey-glass/ not found (run from the repo root)");
     return;
   }
   GridOptions grid;
@@ -188,7 +188,7 @@ void BM_PremiseJacobian(benchmark::State& state) {
   } else {
     const MackeyGlass& mg = Data();
     if (!mg.ok) {
-      state.SkipWithError("../shared/benchmarks/mackey-glass/ not found (run from the repo root)");
+      state.SkipWithError("data/benchmarks/mackey-glass/ not found (run from the repo root)");
       return;
     }
     data = mg.train;

@@ -17,6 +17,7 @@ add_executable(anfis
   eval.cc
   exchange.cc)
 target_include_directories(anfis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(anfis PRIVATE anfis_trainer anfis_codegen anfis_plant_excitation anfis_plant_validation anfis_plant_sim anfis_plant_control
+target_link_libraries(anfis PRIVATE anfis_trainer anfis_codegen anfis_plant_excitation anfis_validation
+                                     anfis_report anfis_plant_sim anfis_plant_control
                                      anfis_plant_model anfis_core CLI11::CLI11)
 anfis_target_defaults(anfis)

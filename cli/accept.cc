@@ -12,13 +12,13 @@
 #include <vector>
 
 #include "accept_command.h"
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
-#include "anfis/core/json_cursor.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/observer_data.h"
-#include "anfis/core/observer_eval.h"
-#include "anfis/core/progress.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/model/observer_data.h"
+#include "anfis/core/model/observer_eval.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/json_cursor.h"
+#include "anfis/report/progress.h"
 #include "observer_job.h"
 
 namespace anfis::cli {

@@ -1,18 +1,19 @@
 // anfis calibrate --fdi models/fdi.json --models models/observers [--out models/fdi.json]:
 // derives the FDI thresholds and gains for the simulated plant from the calibration settings in
-// the configuration's own "calibration" object (plant/fdi_calibration.h, docs/fdi.md) and writes
-// the calibrated configuration atomically (the input is replaced only by a complete new file).
+// the configuration's own "calibration" object (validation/fdi_calibration.h, docs/fdi.md) and
+// writes the calibrated configuration atomically (the input is replaced only by a complete new
+// file).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
 #include <string>
 
-#include "anfis/core/error.h"
-#include "anfis/core/fdi_config.h"
-#include "anfis/core/fdi_observers.h"
-#include "anfis/plant/fdi_calibration.h"
+#include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/fdi/fdi_observers.h"
+#include "anfis/core/util/error.h"
+#include "anfis/validation/fdi_calibration.h"
+#include "anfis/validation/host_fdi.h"
 #include "calibrate_command.h"
-#include "host_fdi.h"
 
 namespace anfis::cli {
 namespace {
@@ -26,12 +27,13 @@ struct CalibrateArgs {
 
 void Run(const CalibrateArgs& a) {
   const FdiConfig start = LoadFdiConfig(a.fdi);
-  const plant::FdiCalibrationSettings settings = plant::FdiCalibrationSettings::FromConfig(start);
+  const validation::FdiCalibrationSettings settings =
+      validation::FdiCalibrationSettings::FromConfig(start);
   FdiObserverSet set =
       FdiObserverSet::Load(a.models, start.sample_time_s, start.band_min_cm, start.band_max_cm);
-  const HostFdiFactory factory(std::move(set), start);
-  const plant::FdiCalibrationSummary sum = plant::CalibrateFdi(
-      start, settings, static_cast<const plant::CalibrationFdiFactory&>(factory));
+  const validation::HostFdiFactory factory(std::move(set), start);
+  const validation::FdiCalibrationSummary sum = validation::CalibrateFdi(
+      start, settings, static_cast<const validation::CalibrationFdiFactory&>(factory));
   const std::string out = a.out.empty() ? a.fdi : a.out;
   SaveFdiConfig(sum.config, out);
   if (!a.quiet) std::printf("calibrated %s: %s\n", out.c_str(), sum.BriefReport().c_str());

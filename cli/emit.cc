@@ -12,10 +12,10 @@
 #include "anfis/codegen/c_interface.h"
 #include "anfis/codegen/emitter.h"
 #include "anfis/codegen/model_emitter.h"
-#include "anfis/core/error.h"
-#include "anfis/core/fdi_config.h"
-#include "anfis/core/fdi_observers.h"
-#include "anfis/core/model_json.h"
+#include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/fdi/fdi_observers.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/error.h"
 #include "emit_command.h"
 
 namespace anfis::cli {

@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/error.h"
-#include "anfis/core/log.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/observer_data.h"
-#include "anfis/core/observer_eval.h"
-#include "anfis/core/table.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/log/table.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/model/observer_data.h"
+#include "anfis/core/model/observer_eval.h"
+#include "anfis/core/util/error.h"
 #include "eval_command.h"
 
 namespace anfis::cli {

@@ -2,8 +2,8 @@
 // static Sugeno system in the other tool's format; what the format cannot hold (input scaling,
 // folded in; observer lags and recurrence; provenance) is listed on stderr and as comments in the
 // file. The input ranges written are the span of an observer's regressors over the series-parallel
-// rows of the given logs (core/observer_data.h; e.g. its training logs), else the MFs' c +- 3 sigma
-// hull (core/imex/static_model.h).
+// rows of the given logs (core/model/observer_data.h; e.g. its training logs), else the MFs' c +- 3
+// sigma hull (core/imex/static_model.h).
 //
 // anfis import <file.fis|.fll> -o <model.json> [--observer <signal> ...]: a static model, or with
 // --observer one wrapped as a dedicated observer (each input a regressor: from --regressors, or
@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/error.h"
 #include "anfis/core/imex/fis_format.h"
 #include "anfis/core/imex/fll_format.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/observer_data.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/model/observer_data.h"
+#include "anfis/core/util/error.h"
 #include "exchange_command.h"
 
 namespace anfis::cli {

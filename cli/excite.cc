@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <string>
 
-#include "anfis/core/log.h"
-#include "anfis/core/log_sidecar.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/log/log_sidecar.h"
 #include "anfis/plant/excitation.h"
 #include "anfis/plant/plant_parameters.h"
 #include "command.h"

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/error.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/progress.h"
-#include "anfis/core/table.h"
-#include "anfis/core/version.h"
+#include "anfis/core/log/table.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/version.h"
+#include "anfis/report/progress.h"
 #include "anfis/trainer/dataset.h"
 #include "anfis/trainer/hybrid_trainer.h"
 #include "anfis/trainer/initialization.h"

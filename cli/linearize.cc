@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "anfis/core/json_cursor.h"
+#include "anfis/core/util/json_cursor.h"
 #include "anfis/plant/control_design.h"
 #include "anfis/plant/plant_parameters.h"
 #include "command.h"

@@ -4,8 +4,8 @@
 #include <exception>
 
 #include "accept_command.h"
-#include "anfis/core/error.h"
-#include "anfis/core/version.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/version.h"
 #include "calibrate_command.h"
 #include "command.h"
 #include "emit_command.h"

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 
 namespace anfis::cli {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/observer_data.h"
+#include "anfis/core/model/observer_data.h"
 
 namespace anfis::cli {
 

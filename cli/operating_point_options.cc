@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 
 namespace anfis::cli {
 

@@ -1,6 +1,6 @@
 // anfis plot: the membership functions of a model (like the paper's Figs. 7-8) and traces of log
 // columns against time (estimate versus measurement), drawn by gnuplot as PNG or SVG.
-#include "anfis/core/plot.h"
+#include "anfis/report/plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/error.h"
-#include "anfis/core/log.h"
-#include "anfis/core/model_json.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/error.h"
 #include "plot_command.h"
 
 namespace anfis::cli {

@@ -1,4 +1,4 @@
-// anfis plot: pictures with gnuplot (core/plot.h).
+// anfis plot: pictures with gnuplot (report/plot.h).
 //   anfis plot mfs   --model m.json -o mfs.png [--log x.csv]
 //   anfis plot trace --log x.csv --columns h2_cm,x23_hat [--panel u1_pct,u2_pct]... -o trace.png
 #pragma once

@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/error.h"
-#include "anfis/core/log.h"
-#include "anfis/core/log_sidecar.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/log/log_sidecar.h"
+#include "anfis/core/util/error.h"
 #include "anfis/plant/plant_parameters.h"
 #include "anfis/plant/scenario.h"
 #include "command.h"

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "anfis/core/json_cursor.h"
+#include "anfis/core/util/json_cursor.h"
 #include "anfis/plant/plant_parameters.h"
 #include "anfis/plant/three_tank_model.h"
 #include "command.h"

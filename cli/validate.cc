@@ -1,5 +1,5 @@
-// anfis validate: the FDI in closed loop with the simulated rig (plant/fdi_validation.h). Runs the
-// spec's scenarios with the runtime FDI interpreting the JSON models (the same templates the
+// anfis validate: the FDI in closed loop with the simulated rig (validation/fdi_validation.h). Runs
+// the spec's scenarios with the runtime FDI interpreting the JSON models (the same templates the
 // generated code instantiates), prints the table against the paper, writes JUnit XML, CSV traces
 // and Figs. 12-15-style plots, and exits 1 when a pass criterion fails. The campaign's random days
 // show their progress on stderr (redrawn on a terminal, sparse lines in CI, nothing with -q).
@@ -9,15 +9,15 @@
 #include <memory>
 #include <string>
 
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
-#include "anfis/core/fdi_config.h"
-#include "anfis/core/fdi_observers.h"
-#include "anfis/core/log.h"
-#include "anfis/core/plot.h"
-#include "anfis/core/progress.h"
-#include "anfis/plant/fdi_validation.h"
-#include "host_fdi.h"
+#include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/fdi/fdi_observers.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/report/plot.h"
+#include "anfis/report/progress.h"
+#include "anfis/validation/fdi_validation.h"
+#include "anfis/validation/host_fdi.h"
 #include "validate_command.h"
 
 namespace anfis::cli {
@@ -55,13 +55,13 @@ void PlotRun(const Log& trace, const std::string& name, const std::string& path)
 }
 
 void Run(const ValidateArgs& a) {
-  plant::ValidationSpec spec = plant::LoadValidationSpec(a.spec);
+  validation::ValidationSpec spec = validation::LoadValidationSpec(a.spec);
   if (!a.models.empty()) spec.models_dir = a.models;
   if (!a.fdi.empty()) spec.fdi_path = a.fdi;
   const FdiConfig config = LoadFdiConfig(spec.fdi_path);
   FdiObserverSet set = FdiObserverSet::Load(spec.models_dir, config.sample_time_s,
                                             config.band_min_cm, config.band_max_cm);
-  const HostFdiFactory factory(std::move(set), config);
+  const validation::HostFdiFactory factory(std::move(set), config);
   std::unique_ptr<ProgressReporter> days_progress;
   if (spec.random_days.count > 0) {
     ProgressOptions o;
@@ -71,9 +71,9 @@ void Run(const ValidateArgs& a) {
     days_progress = std::make_unique<ProgressReporter>(
         "random days", static_cast<size_t>(spec.random_days.count), o);
   }
-  const plant::ValidationSummary sum =
-      plant::RunValidation(spec, static_cast<const plant::LoopFdiFactory&>(factory),
-                           a.quiet ? nullptr : &PrintLine, days_progress.get());
+  const validation::ValidationSummary sum =
+      validation::RunValidation(spec, static_cast<const validation::LoopFdiFactory&>(factory),
+                                a.quiet ? nullptr : &PrintLine, days_progress.get());
 
   std::printf("FDI closed-loop validation: %s (models %s, FDI %s)\n\n%s\n", a.spec.c_str(),
               spec.models_dir.c_str(), spec.fdi_path.c_str(), sum.Table().c_str());

@@ -36,3 +36,11 @@ function(anfis_add_test name)
   anfis_target_defaults(${name})
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# anfis_add_freestanding_check(<name> <source>): compiles <source> (explicit instantiations of
+# runtime/ templates) the way firmware compiles it: every warning an error, no exceptions, no RTTI.
+function(anfis_add_freestanding_check name source)
+  add_library(${name} OBJECT ${source})
+  target_link_libraries(${name} PRIVATE anfis_runtime)
+  target_compile_options(${name} PRIVATE ${ANFIS_WARNINGS} -Werror -fno-exceptions -fno-rtti)
+endfunction()

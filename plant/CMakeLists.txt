@@ -1,13 +1,24 @@
-# The physics (eq. (1), parameters, steady states).
+# The three-tank plant (docs/architecture.md), four libraries from the physics up.
+# The physics: eq. (1), parameters, steady states.
 anfis_add_library(anfis_plant_model
   SOURCES
     src/plant_parameters.cc
     src/three_tank_model.cc
   DEPS anfis_core Eigen3::Eigen)
-
-# Further plant libraries, one fragment each (simulation, control design, excitation).
-include(${CMAKE_CURRENT_SOURCE_DIR}/control.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/excitation.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/fdi.cmake OPTIONAL)
-target_sources(anfis_plant_validation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/fault_free_day.cc)
+# Linearisation (eqs. (2)-(4)) and state-feedback design by pole placement.
+anfis_add_library(anfis_plant_control
+  SOURCES
+    src/linearization.cc
+    src/control_design.cc
+  DEPS anfis_plant_model anfis_runtime Eigen3::Eigen)
+# The simulated rig (valves, faults, sensors, volume ledger) and JSON scenarios run in closed loop.
+anfis_add_library(anfis_plant_sim
+  SOURCES
+    src/simulator.cc
+    src/scenario.cc
+  DEPS anfis_plant_model anfis_plant_control)
+# The open-loop excitation generator: random multi-level steps of u1 and u2 through the simulator.
+anfis_add_library(anfis_plant_excitation
+  SOURCES
+    src/excitation.cc
+  DEPS anfis_plant_sim)

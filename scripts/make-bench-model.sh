@@ -7,15 +7,14 @@
 #
 #   scripts/make-bench-model.sh [anfis-binary]     (default: build/cli/anfis)
 #
-# The data live in the shared folder beside the repository (../shared/benchmarks/mackey-glass, as
-# on CI); the paths are written relative to the repository root, so the model names no path of
-# this machine.
+# The data are committed in data/benchmarks/mackey-glass (source and licence in its README); the
+# paths are written relative to the repository root, so the model names no path of this machine.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 anfis=${1:-build/cli/anfis}
 case "$anfis" in /*) ;; *) anfis="$root/$anfis" ;; esac
 cd "$root"
-data=../shared/benchmarks/mackey-glass
+data=data/benchmarks/mackey-glass
 "$anfis" fit --train "$data/jang-example4-data.trn" --check "$data/jang-example4-data.chk" \
   --inputs c2,c3,c4 --output c5 --radius 0.295 --iterations 200 --quiet \
   -o models/examples/mackey_glass_scatter20.json

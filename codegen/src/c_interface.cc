@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <string>
 
-#include "anfis/core/error.h"
-#include "anfis/core/version.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/version.h"
 #include "anfis/runtime/dedicated_observer.h"
 #include "anfis/runtime/fdi_system.h"
 

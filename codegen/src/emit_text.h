@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "anfis/codegen/emitter.h"
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 #include "anfis/runtime/sugeno.h"
 #include "anfis/runtime/sugeno_fast.h"
 

@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <limits>
 
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
-#include "anfis/core/json_cursor.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/version.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/json_cursor.h"
+#include "anfis/core/util/version.h"
 #include "emit_text.h"
 
 namespace anfis::codegen {

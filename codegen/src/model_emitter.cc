@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/error.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/version.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/version.h"
 #include "anfis/runtime/sugeno.h"
 #include "anfis/runtime/sugeno_fast.h"
 #include "emit_text.h"

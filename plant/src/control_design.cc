@@ -7,7 +7,7 @@
 #include <sstream>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 
 namespace anfis::plant {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "anfis/core/error.h"
-#include "anfis/core/json_cursor.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/json_cursor.h"
 #include "anfis/plant/simulator.h"
 
 namespace anfis::plant {

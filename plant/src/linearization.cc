@@ -3,7 +3,7 @@
 #include <sstream>
 #include <string>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 #include "anfis/plant/control_design.h"
 
 namespace anfis::plant {

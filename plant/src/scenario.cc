@@ -5,8 +5,8 @@
 #include <complex>
 #include <sstream>
 
-#include "anfis/core/error.h"
-#include "anfis/core/json_cursor.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/json_cursor.h"
 
 namespace anfis::plant {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 
 namespace anfis::plant {
 

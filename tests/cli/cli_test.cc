@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/log.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/util/atomic_file.h"
 
 namespace anfis {
 namespace {
@@ -190,9 +190,9 @@ TEST_F(CliTest, TrainRejectsASpecWithAnUnknownSignalBeforeTraining) {
 }
 
 TEST_F(CliTest, FitMackeyGlassPrintsBothErrors) {
-  const std::string trn = "../shared/benchmarks/mackey-glass/jang-example4-data.trn";
-  const std::string chk = "../shared/benchmarks/mackey-glass/jang-example4-data.chk";
-  if (!fs::exists(trn)) GTEST_SKIP() << "no " << trn;
+  const std::string trn = "data/benchmarks/mackey-glass/jang-example4-data.trn";
+  const std::string chk = "data/benchmarks/mackey-glass/jang-example4-data.chk";
+  ASSERT_TRUE(fs::exists(trn)) << "no " << trn;
   const Result r = Run("fit -q --train " + trn + " --check " + chk +
                        " --mfs 2 --iterations 10 -o " + Path("mg.json"));
   ASSERT_EQ(r.code, 0) << r.err;

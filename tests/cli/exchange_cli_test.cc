@@ -11,12 +11,12 @@
 #include <utility>
 #include <vector>
 
-#include "anfis/core/atomic_file.h"
 #include "anfis/core/imex/static_model.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/observer_data.h"
-#include "anfis/core/random.h"
-#include "cli_runner.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/model/observer_data.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/random.h"
+#include "support/cli_runner.h"
 
 namespace anfis {
 namespace {

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
-#include "anfis/core/fdi_config.h"
-#include "anfis/core/log.h"
-#include "cli_runner.h"
+#include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "support/cli_runner.h"
 
 namespace anfis {
 namespace {

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "anfis/core/atomic_file.h"
+#include "anfis/core/util/atomic_file.h"
 
 namespace anfis {
 namespace {

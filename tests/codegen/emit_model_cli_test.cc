@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <string>
 
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/model_json.h"
-#include "cli_runner.h"  // tests/cli
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/atomic_file.h"
+#include "support/cli_runner.h"  // tests/cli
 
 namespace anfis {
 namespace {

@@ -1,14 +1,14 @@
-// Test support for the generated FDI in closed loop (plant/fdi_loop.h): an FDI in the loop that
-// records its inputs and, per sample, the decisions and estimates the codegen tests compare, with
-// an optional shadow FDI stepped on the very same inputs (its outputs recorded, never used).
+// Test support for the generated FDI in closed loop (validation/fdi_loop.h): an FDI in the loop
+// that records its inputs and, per sample, the decisions and estimates the codegen tests compare,
+// with an optional shadow FDI stepped on the very same inputs (its outputs recorded, never used).
 #pragma once
 
 #include <memory>
 #include <utility>
 #include <vector>
 
-#include "anfis/plant/fdi_loop.h"
 #include "anfis/runtime/fdi_system.h"
+#include "anfis/validation/fdi_loop.h"
 
 namespace anfis::codegen_test {
 
@@ -40,10 +40,10 @@ struct FdiSample {
   }
 };
 
-class RecordingFdi : public plant::LoopFdi {
+class RecordingFdi : public validation::LoopFdi {
  public:
-  explicit RecordingFdi(std::unique_ptr<plant::LoopFdi> inner,
-                        std::unique_ptr<plant::LoopFdi> shadow = nullptr)
+  explicit RecordingFdi(std::unique_ptr<validation::LoopFdi> inner,
+                        std::unique_ptr<validation::LoopFdi> shadow = nullptr)
       : inner_(std::move(inner)), shadow_(std::move(shadow)) {}
 
   bool Init(const double h_cm[3], double u1_pct, double u2_pct) override {
@@ -69,8 +69,8 @@ class RecordingFdi : public plant::LoopFdi {
   std::vector<FdiSample> shadow_samples;  // of the shadow, on the same inputs
 
  private:
-  std::unique_ptr<plant::LoopFdi> inner_;
-  std::unique_ptr<plant::LoopFdi> shadow_;
+  std::unique_ptr<validation::LoopFdi> inner_;
+  std::unique_ptr<validation::LoopFdi> shadow_;
 };
 
 }  // namespace anfis::codegen_test

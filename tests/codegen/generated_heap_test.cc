@@ -2,9 +2,9 @@
 // Step() calls on closed-loop inputs recorded beforehand, and a finite output for every finite
 // input, huge magnitudes included.
 //
-// Heap accounting: global operator new/new[] (all forms) are replaced here, and malloc, calloc
-// and realloc called from this binary's objects are wrapped at link time (-Wl,--wrap, see
-// CMakeLists.txt). The counter is shown to count before it is trusted.
+// Heap accounting: tests/support/heap_counter.h (operator new in every form replaced, malloc,
+// calloc and realloc of this binary's objects wrapped at link time). The counter is shown to
+// count before it is trusted.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -19,86 +19,19 @@
 #include <string>
 #include <vector>
 
-#include "anfis/plant/fdi_loop.h"
-#include "anfis/plant/fdi_validation.h"
+#include "anfis/validation/fdi_loop.h"
+#include "anfis/validation/fdi_validation.h"
 #include "fdi_recorder.h"
 #include "fdi_tables.h"
 #include "float_fdi_tables.h"
-
-// The replaced operator new allocates with malloc, so free is its matching release; GCC's
-// -Wmismatched-new-delete cannot know that once it inlines the pair.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
-namespace {
-std::atomic<long> g_heap_calls{0};
-long HeapCalls() { return g_heap_calls.load(); }
-}  // namespace
-
-extern "C" {
-void* __real_malloc(std::size_t size);
-void* __real_calloc(std::size_t count, std::size_t size);
-void* __real_realloc(void* p, std::size_t size);
-void* __wrap_malloc(std::size_t size) {
-  ++g_heap_calls;
-  return __real_malloc(size);
-}
-void* __wrap_calloc(std::size_t count, std::size_t size) {
-  ++g_heap_calls;
-  return __real_calloc(count, size);
-}
-void* __wrap_realloc(void* p, std::size_t size) {
-  ++g_heap_calls;
-  return __real_realloc(p, size);
-}
-}
-
-namespace {
-void* CountedNew(std::size_t size) {
-  ++g_heap_calls;
-  return __real_malloc(size == 0 ? 1 : size);
-}
-void* CountedAlignedNew(std::size_t size, std::align_val_t align) {
-  ++g_heap_calls;
-  const auto a = static_cast<std::size_t>(align);
-  const std::size_t rounded = (size + a - 1) / a * a;  // aligned_alloc wants a multiple of a
-  return std::aligned_alloc(a, rounded == 0 ? a : rounded);
-}
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (void* p = CountedNew(size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  if (void* p = CountedNew(size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return CountedNew(size); }
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return CountedNew(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  if (void* p = CountedAlignedNew(size, align)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  if (void* p = CountedAlignedNew(size, align)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "support/heap_counter.h"
 
 namespace anfis {
 namespace {
 
 using codegen_test::FdiSample;
 using codegen_test::RecordingFdi;
+using test::HeapCalls;
 
 // Keeps allocations observable, so the compiler cannot elide a new/delete or malloc/free pair.
 void* volatile g_sink = nullptr;
@@ -141,14 +74,15 @@ struct Recording {
 };
 
 std::vector<Recording> RecordScenarios() {
-  const plant::ValidationSpec spec = plant::LoadValidationSpec("models/fdi-validation.json");
+  const validation::ValidationSpec spec =
+      validation::LoadValidationSpec("models/fdi-validation.json");
   std::vector<Recording> out;
-  for (const plant::ValidationRun& run : spec.runs) {
+  for (const validation::ValidationRun& run : spec.runs) {
     RecordingFdi rec(
-        std::make_unique<plant::FdiInLoop<anfis_fdi::Fdi, double>>(&anfis_fdi::kFdiTables));
-    plant::FdiRunOptions options = spec.run_options;
+        std::make_unique<validation::FdiInLoop<anfis_fdi::Fdi, double>>(&anfis_fdi::kFdiTables));
+    validation::FdiRunOptions options = spec.run_options;
     options.keep_trace = false;
-    plant::RunFdiScenario(run.scenario, &rec, options);
+    validation::RunFdiScenario(run.scenario, &rec, options);
     Recording r;
     for (int i = 0; i < 3; ++i) r.h_cm[i] = rec.init_h_cm[i];
     r.u1_pct = rec.init_u1_pct;

@@ -1,4 +1,4 @@
-// The generated FDI in closed loop with the simulated rig (plant/fdi_loop.h), against the host
+// The generated FDI in closed loop with the simulated rig (validation/fdi_loop.h), against the host
 // interpreter (anfis::HostFdiSystem over the JSON models), on every scenario of
 // models/fdi-validation.json, the sensor-fault scenarios and the 24 h fault-free campaign.
 //
@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/fdi_config.h"
-#include "anfis/core/fdi_observers.h"
-#include "anfis/plant/fdi_loop.h"
-#include "anfis/plant/fdi_validation.h"
+#include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/fdi/fdi_observers.h"
 #include "anfis/plant/scenario.h"
+#include "anfis/validation/fdi_loop.h"
+#include "anfis/validation/fdi_validation.h"
 #include "fdi_recorder.h"
 #include "fdi_tables.h"
 #include "float_fdi_tables.h"
@@ -30,8 +30,8 @@ namespace {
 
 using codegen_test::FdiSample;
 using codegen_test::RecordingFdi;
-using plant::FdiInLoop;
-using plant::LoopFdi;
+using validation::FdiInLoop;
+using validation::LoopFdi;
 
 using GeneratedDouble = FdiInLoop<anfis_fdi::Fdi, double>;
 using GeneratedFloat = FdiInLoop<anfis_fdi_float::Fdi, float>;
@@ -39,12 +39,12 @@ using Host = FdiInLoop<HostFdiSystem, double>;
 
 struct Setup {
   Setup()
-      : spec(plant::LoadValidationSpec("models/fdi-validation.json")),
+      : spec(validation::LoadValidationSpec("models/fdi-validation.json")),
         config(LoadFdiConfig(spec.fdi_path)),
         set(FdiObserverSet::Load(spec.models_dir, config.sample_time_s, config.band_min_cm,
                                  config.band_max_cm)),
         host_tables(set.Tables(config)) {
-    for (const plant::ValidationRun& r : spec.runs) scenarios.push_back(r.scenario);
+    for (const validation::ValidationRun& r : spec.runs) scenarios.push_back(r.scenario);
     // The sensor faults too (failed_sensor and sensor reconfiguration), unless the spec has them.
     for (const char* s : {"fdi-sensor-1-bias", "fdi-sensor-2-bias", "fdi-sensor-3-bias"}) {
       plant::Scenario extra =
@@ -55,7 +55,7 @@ struct Setup {
       if (!listed) scenarios.push_back(std::move(extra));
     }
   }
-  plant::ValidationSpec spec;
+  validation::ValidationSpec spec;
   FdiConfig config;
   FdiObserverSet set;
   runtime::FdiTables<double> host_tables;
@@ -68,17 +68,17 @@ const Setup& Default() {
 }
 
 struct LoopRun {
-  plant::FdiRunSummary summary;
+  validation::FdiRunSummary summary;
   std::vector<FdiSample> samples, shadow;
 };
 
 LoopRun RunLoop(const plant::Scenario& s, std::unique_ptr<LoopFdi> fdi,
                 std::unique_ptr<LoopFdi> shadow = nullptr) {
   RecordingFdi rec(std::move(fdi), std::move(shadow));
-  plant::FdiRunOptions options = Default().spec.run_options;
+  validation::FdiRunOptions options = Default().spec.run_options;
   options.keep_trace = false;
   LoopRun r;
-  r.summary = plant::RunFdiScenario(s, &rec, options);
+  r.summary = validation::RunFdiScenario(s, &rec, options);
   r.samples = std::move(rec.samples);
   r.shadow = std::move(rec.shadow_samples);
   return r;
@@ -139,7 +139,7 @@ Comparison Compare(const std::vector<FdiSample>& ref, const std::vector<FdiSampl
   return c;
 }
 
-void ExpectSameSummary(const plant::FdiRunSummary& a, const plant::FdiRunSummary& b) {
+void ExpectSameSummary(const validation::FdiRunSummary& a, const validation::FdiRunSummary& b) {
   EXPECT_EQ(a.samples, b.samples);
   EXPECT_EQ(a.detection_s, b.detection_s);
   EXPECT_EQ(a.candidate_s, b.candidate_s);
@@ -239,10 +239,11 @@ TEST(GeneratedLoop, FloatBuildInTheLoopRaisesTheInterpretersAlarms) {
     std::printf(
         "%-28s interpreter: alarm %s at %g s, sensor %d at %g s | float: alarm %s at %g "
         "s, sensor %d at %g s, F_ACT %g vs %g s\n",
-        s.name.c_str(), plant::ActuatorFaultName(host.summary.alarm), host.summary.alarm_s,
+        s.name.c_str(), validation::ActuatorFaultName(host.summary.alarm), host.summary.alarm_s,
         host.summary.sensor_alarm, host.summary.sensor_alarm_s,
-        plant::ActuatorFaultName(fl.summary.alarm), fl.summary.alarm_s, fl.summary.sensor_alarm,
-        fl.summary.sensor_alarm_s, fl.summary.detection_s, host.summary.detection_s);
+        validation::ActuatorFaultName(fl.summary.alarm), fl.summary.alarm_s,
+        fl.summary.sensor_alarm, fl.summary.sensor_alarm_s, fl.summary.detection_s,
+        host.summary.detection_s);
     EXPECT_EQ(fl.summary.alarm, host.summary.alarm);
     EXPECT_EQ(fl.summary.sensor_alarm, host.summary.sensor_alarm);
     EXPECT_EQ(fl.summary.false_alarms, host.summary.false_alarms);

@@ -1,6 +1,6 @@
 // The compiled output of `anfis emit --model` (codegen/model_emitter.h, built by
-// anfis_generated_model in model_emit.cmake with -Werror -fno-exceptions -fno-rtti) against the
-// interpreter, AnfisModel::Evaluate: an observer (models/observers/x23.json, scatter, 7
+// anfis_generated_model in tests/codegen/CMakeLists.txt with -Werror -fno-exceptions -fno-rtti)
+// against the interpreter, AnfisModel::Evaluate: an observer (models/observers/x23.json, scatter, 7
 // regressors) on its regressor vectors from the rig logs in data/ plus random inputs in and far
 // beyond the operating range, and a static grid model (models/examples/static_grid.json) on the
 // logs' levels. Double: within 1e-12 relative to the size of the terms of eq. (15) (TermScale:
@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "anfis/codegen/model_emitter.h"
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/observer_data.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/model/observer_data.h"
+#include "anfis/core/util/atomic_file.h"
 #include "anfis/runtime/sugeno.h"
 #include "anfis/runtime/sugeno_fast.h"
 #include "static_float_model.h"  // namespace gen_static_float

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "anfis/codegen/emitter.h"
-#include "anfis/core/fdi_config.h"
-#include "anfis/core/fdi_observers.h"
+#include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/fdi/fdi_observers.h"
 #include "fdi_tables.h"
 #include "float_fdi_tables.h"
 

@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "anfis/codegen/emitter.h"
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/version.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/version.h"
 #include "generated_text.h"
 
 namespace anfis::codegen {

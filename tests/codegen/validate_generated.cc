@@ -1,4 +1,4 @@
-// The closed-loop validation (plant/fdi_validation.h, the spec `anfis validate` runs) with the
+// The closed-loop validation (validation/fdi_validation.h, the spec `anfis validate` runs) with the
 // GENERATED FDI in the loop instead of the interpreter: the code `anfis emit` wrote from
 // models/observers and models/fdi.json, compiled as firmware compiles it
 // (cmake/AnfisGenerated.cmake), in double or in float. Every pass criterion of the spec applies to
@@ -14,21 +14,21 @@
 #include <memory>
 #include <string>
 
-#include "anfis/core/error.h"
-#include "anfis/plant/fdi_loop.h"
-#include "anfis/plant/fdi_validation.h"
+#include "anfis/core/util/error.h"
+#include "anfis/validation/fdi_loop.h"
+#include "anfis/validation/fdi_validation.h"
 #include "fdi_tables.h"        // namespace anfis_fdi (double)
 #include "float_fdi_tables.h"  // namespace anfis_fdi_float
 
 namespace {
 
 template <typename Fdi, typename T>
-class GeneratedFactory : public anfis::plant::LoopFdiFactory {
+class GeneratedFactory : public anfis::validation::LoopFdiFactory {
  public:
   explicit GeneratedFactory(const anfis::runtime::FdiTables<T>& tables) : tables_(tables) {}
-  std::unique_ptr<anfis::plant::LoopFdi> Make(bool reconfigure) const override {
-    return std::make_unique<anfis::plant::OwnedFdiInLoop<Fdi, T>>(
-        anfis::plant::WithReconfiguration(tables_, reconfigure));
+  std::unique_ptr<anfis::validation::LoopFdi> Make(bool reconfigure) const override {
+    return std::make_unique<anfis::validation::OwnedFdiInLoop<Fdi, T>>(
+        anfis::validation::WithReconfiguration(tables_, reconfigure));
   }
 
  private:
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   }
   const std::string scalar = argv[2];
   try {
-    const anfis::plant::ValidationSpec spec = anfis::plant::LoadValidationSpec(argv[1]);
+    const anfis::validation::ValidationSpec spec = anfis::validation::LoadValidationSpec(argv[1]);
     if (!SamePath(spec.models_dir, "models/observers") ||
         !SamePath(spec.fdi_path, "models/fdi.json")) {
       std::fprintf(stderr,
@@ -57,13 +57,13 @@ int main(int argc, char** argv) {
                    argv[1], spec.models_dir.c_str(), spec.fdi_path.c_str());
       return 2;
     }
-    anfis::plant::ValidationSummary summary;
+    anfis::validation::ValidationSummary summary;
     if (scalar == "double") {
       GeneratedFactory<anfis_fdi::Fdi, double> factory(anfis_fdi::kFdiTables);
-      summary = anfis::plant::RunValidation(spec, factory);
+      summary = anfis::validation::RunValidation(spec, factory);
     } else {
       GeneratedFactory<anfis_fdi_float::Fdi, float> factory(anfis_fdi_float::kFdiTables);
-      summary = anfis::plant::RunValidation(spec, factory);
+      summary = anfis::validation::RunValidation(spec, factory);
     }
     std::printf("FDI closed-loop validation with the generated %s code: %s\n\n%s\n", scalar.c_str(),
                 argv[1], summary.Table().c_str());

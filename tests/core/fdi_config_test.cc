@@ -1,8 +1,8 @@
-// The FDI configuration file (core/fdi_config.h, schema anfis.fdi/1) and the host observer set
-// (core/fdi_observers.h): a round trip that keeps every field and re-serialises byte for byte,
+// The FDI configuration file (core/fdi/fdi_config.h, schema anfis.fdi/1) and the host observer set
+// (core/fdi/fdi_observers.h): a round trip that keeps every field and re-serialises byte for byte,
 // bad input rejected with the JSON pointer of the problem, and the observer checks (missing
 // file, static model, wrong level, foreign sensor, lag-0 input, sample time) naming the file.
-#include "anfis/core/fdi_config.h"
+#include "anfis/core/fdi/fdi_config.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,12 +14,12 @@
 #include <string>
 #include <utility>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
-#include "anfis/core/fdi_observers.h"
-#include "anfis/core/json_cursor.h"
-#include "anfis/core/model_json.h"
+#include "anfis/core/fdi/fdi_observers.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/json_cursor.h"
 
 namespace anfis {
 namespace {

@@ -13,20 +13,20 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
 #include "anfis/core/imex/fll_format.h"
 #include "anfis/core/imex/static_model.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/random.h"
-#include "anfis/core/version.h"
-#include "imex_test_support.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/random.h"
+#include "anfis/core/util/version.h"
+#include "support/random_models.h"
 
 namespace anfis::imex {
 namespace {
 
-using testing_support::ExpectError;
+using test::ExpectError;
 
 using runtime::MembershipKind;
 using runtime::Partition;

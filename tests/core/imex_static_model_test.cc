@@ -11,18 +11,18 @@
 #include <utility>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/error.h"
 #include "anfis/core/imex/fis_format.h"
 #include "anfis/core/imex/fll_format.h"
 #include "anfis/core/imex/static_model.h"
-#include "anfis/core/random.h"
-#include "imex_test_support.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/random.h"
+#include "support/random_models.h"
 
 namespace anfis::imex {
 namespace {
 
-using namespace testing_support;  // NOLINT: the shared helpers of this suite
+using namespace test;  // NOLINT: the shared helpers of this suite
 
 using runtime::MembershipKind;
 using runtime::Partition;

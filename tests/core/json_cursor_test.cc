@@ -1,6 +1,6 @@
 // Validated JSON access with JSON-pointer error places, and deterministic dumps
-// (core/include/anfis/core/json_cursor.h).
-#include "anfis/core/json_cursor.h"
+// (core/include/anfis/core/util/json_cursor.h).
+#include "anfis/core/util/json_cursor.h"
 
 #include <gtest/gtest.h>
 
@@ -10,16 +10,16 @@
 #include <limits>
 #include <string>
 
-#include "anfis/core/error.h"
-#include "anfis/core/random.h"
-#include "expect_error.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/random.h"
+#include "support/expect_error.h"
 
 namespace anfis {
 namespace {
 
 JsonCursor Doc(const std::string& text) { return JsonCursor::Parse(text, "cfg.json"); }
 
-using testing_support::ExpectError;
+using test::ExpectError;
 
 TEST(JsonCursor, ReadsValidValues) {
   const JsonCursor j = Doc(R"({"x": 1.5, "n": 3, "f": 3.0, "b": true, "s": "hi",

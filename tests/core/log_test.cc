@@ -1,5 +1,5 @@
-// The strict CSV log reader and the deterministic writer (core/include/anfis/core/log.h).
-#include "anfis/core/log.h"
+// The strict CSV log reader and the deterministic writer (core/include/anfis/core/log/log.h).
+#include "anfis/core/log/log.h"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
-#include "anfis/core/random.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/random.h"
 
 namespace anfis {
 namespace {

@@ -1,6 +1,7 @@
-// The host ANFIS model (core/anfis_model.h) and its JSON file (core/model_json.h): round trips,
-// byte-identical re-saves, every bad-input case naming its JSON path, atomic saves, the example.
-#include "anfis/core/model_json.h"
+// The host ANFIS model (core/model/anfis_model.h) and its JSON file (core/model/model_json.h):
+// round trips, byte-identical re-saves, every bad-input case naming its JSON path, atomic saves,
+// the example.
+#include "anfis/core/model/model_json.h"
 
 #include <gtest/gtest.h>
 
@@ -11,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
-#include "anfis/core/random.h"
-#include "expect_error.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/random.h"
+#include "support/expect_error.h"
 
 namespace anfis {
 namespace {
@@ -26,7 +27,7 @@ using runtime::Partition;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-using testing_support::ExpectError;
+using test::ExpectError;
 
 // A static grid model: 2 inputs with 2 and 3 MFs (Gaussians and bells), scaling, odd doubles.
 AnfisModel StaticGrid() {

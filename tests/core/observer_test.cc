@@ -1,5 +1,5 @@
-// Observer specs, series-parallel data and free-run evaluation (core/observer_data.h,
-// core/observer_eval.h). The models are one-rule Sugeno systems, i.e. linear filters whose
+// Observer specs, series-parallel data and free-run evaluation (core/model/observer_data.h,
+// core/model/observer_eval.h). The models are one-rule Sugeno systems, i.e. linear filters whose
 // recursion has a closed form, so free runs are checked against independent formulas.
 #include <gtest/gtest.h>
 
@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/error.h"
-#include "anfis/core/log.h"
-#include "anfis/core/observer_data.h"
-#include "anfis/core/observer_eval.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/model/observer_data.h"
+#include "anfis/core/model/observer_eval.h"
+#include "anfis/core/util/error.h"
 
 namespace anfis {
 namespace {

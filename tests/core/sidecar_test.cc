@@ -1,4 +1,4 @@
-// The JSON sidecar of rig logs (core/include/anfis/core/log_sidecar.h).
+// The JSON sidecar of rig logs (core/include/anfis/core/log/log_sidecar.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,11 +6,11 @@
 #include <limits>
 #include <string>
 
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
-#include "anfis/core/json_cursor.h"
-#include "anfis/core/log_sidecar.h"
-#include "anfis/core/version.h"
+#include "anfis/core/log/log_sidecar.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/json_cursor.h"
+#include "anfis/core/util/version.h"
 
 namespace anfis {
 namespace {

@@ -1,6 +1,6 @@
-// Numeric tables (core/table.h): separator and header detection, comments, strict errors with
+// Numeric tables (core/log/table.h): separator and header detection, comments, strict errors with
 // file:line:column, the CSV round trip, Jang's Mackey-Glass files, and static data sets.
-#include "anfis/core/table.h"
+#include "anfis/core/log/table.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <limits>
 #include <string>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 
 namespace anfis {
 namespace {
@@ -129,10 +129,10 @@ TEST(Table, CsvRoundTripIsBitIdentical) {
 }
 
 TEST(Table, ReadsJangsMackeyGlassFiles) {
-  const std::string dir = "../shared/benchmarks/mackey-glass/";
+  const std::string dir = "data/benchmarks/mackey-glass/";
   for (const char* name : {"jang-example4-data.trn", "jang-example4-data.chk"}) {
     const std::string path = dir + name;
-    if (!std::ifstream(path).good()) GTEST_SKIP() << "benchmark data not found: " << path;
+    ASSERT_TRUE(std::ifstream(path).good()) << "benchmark data not found: " << path;
     const Table t = ReadTable(path);
     EXPECT_FALSE(t.has_header);
     ASSERT_EQ(t.columns.size(), 5u) << path;

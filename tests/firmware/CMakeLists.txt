@@ -45,7 +45,7 @@ endforeach()
 # The traces: the fault scenarios of the validation spec with the generated double FDI in the loop.
 add_executable(firmware_record_traces record_traces.cc)
 target_link_libraries(firmware_record_traces PRIVATE
-  firmware_fdi_double anfis_plant_validation anfis_core)
+  firmware_fdi_double anfis_validation anfis_core)
 target_include_directories(firmware_record_traces PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
 target_compile_options(firmware_record_traces PRIVATE ${ANFIS_WARNINGS})
 set(_fw_trace_dir ${CMAKE_CURRENT_BINARY_DIR}/trace)

@@ -1,7 +1,7 @@
 // firmware_record_traces <validation spec> <out.h> <out_c.h>: the recorded closed-loop traces the
 // firmware replays on QEMU (firmware/fdi_trace.h, issue 6 item 4). For every fault scenario of the
 // spec (an expected actuator or sensor alarm) it runs the generated double FDI in the loop with the
-// simulated rig (plant/fdi_loop.h) from t = 0, the steady state the FDI is initialised in, to
+// simulated rig (validation/fdi_loop.h) from t = 0, the steady state the FDI is initialised in, to
 // kAfterFaultS after the first fault event, and writes what the FDI received: the Init arguments
 // and one FdiInput per sample, every double as a C++17 hex-float literal (exact, byte-identical
 // on every run); <out_c.h> holds the same numbers as C99 arrays for the C example
@@ -15,15 +15,15 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/atomic_file.h"
-#include "anfis/plant/fdi_loop.h"
-#include "anfis/plant/fdi_validation.h"
+#include "anfis/core/util/atomic_file.h"
 #include "anfis/plant/scenario.h"
+#include "anfis/validation/fdi_loop.h"
+#include "anfis/validation/fdi_validation.h"
 #include "double_fdi_tables.h"
 
 namespace {
 
-using anfis::plant::LoopFdi;
+using anfis::validation::LoopFdi;
 
 constexpr double kAfterFaultS = 300;  // window after the first fault event, s
 
@@ -48,7 +48,7 @@ class Recorder : public LoopFdi {
   std::vector<anfis::runtime::FdiInput<double>> inputs;
 
  private:
-  anfis::plant::FdiInLoop<anfis_fw_double::Fdi, double> inner_;
+  anfis::validation::FdiInLoop<anfis_fw_double::Fdi, double> inner_;
 };
 
 std::string Hex(double v) {
@@ -75,20 +75,20 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const anfis::plant::ValidationSpec spec = anfis::plant::LoadValidationSpec(argv[1]);
+    const anfis::validation::ValidationSpec spec = anfis::validation::LoadValidationSpec(argv[1]);
     std::string samples, traces, c_samples, c_init, c_first, c_count;
     std::size_t first = 0, num_traces = 0;
-    for (const anfis::plant::ValidationRun& run : spec.runs) {
+    for (const anfis::validation::ValidationRun& run : spec.runs) {
       const bool fault =
           run.expect != anfis::runtime::ActuatorFault::kNone || run.expect_sensor >= 0;
       const double fault_s = FirstFaultS(run.scenario);
       if (!fault || fault_s < 0) continue;
       anfis::plant::Scenario s = run.scenario;
       if (s.duration_s > fault_s + kAfterFaultS) s.duration_s = fault_s + kAfterFaultS;
-      anfis::plant::FdiRunOptions options = spec.run_options;
+      anfis::validation::FdiRunOptions options = spec.run_options;
       options.keep_trace = false;
       Recorder rec;
-      (void)anfis::plant::RunFdiScenario(s, &rec, options);
+      (void)anfis::validation::RunFdiScenario(s, &rec, options);
       samples += "    // " + s.name + "\n";
       for (const anfis::runtime::FdiInput<double>& in : rec.inputs) {
         samples += "    {{" + Hex(in.h_cm[0]) + ", " + Hex(in.h_cm[1]) + ", " + Hex(in.h_cm[2]) +

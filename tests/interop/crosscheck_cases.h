@@ -8,7 +8,8 @@
 // is a rounding of its own, checked against the original in tests/core/imex_*_test.cc.
 //
 // Where the points come from, and why:
-// - Observers: the series-parallel regressor rows (core/observer_data.h) of the held-out test log
+// - Observers: the series-parallel regressor rows (core/model/observer_data.h) of the held-out test
+// log
 //   data/openloop-test-seed201.csv, every kRowStride-th row: what the observer sees on a rig. The
 //   export's input ranges are the span of those rows (Octave's evalfis refuses inputs outside a
 //   Range).
@@ -25,12 +26,12 @@
 #include <utility>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
 #include "anfis/core/imex/static_model.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/observer_data.h"
-#include "anfis/core/random.h"
-#include "imex_test_support.h"  // tests/core: RandomModel
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/model/observer_data.h"
+#include "anfis/core/util/random.h"
+#include "support/random_models.h"  // tests/core: RandomModel
 
 namespace anfis::interop_test {
 
@@ -82,7 +83,7 @@ inline std::vector<CrossCheckCase> RandomCases(unsigned seed, bool integral_bell
   for (const bool grid : {true, false}) {
     for (const bool scaled : {false, true}) {
       for (int k = 0; k < kRandomModelsPerKind; ++k, ++index) {
-        const AnfisModel original = imex::testing_support::RandomModel(rng, grid, scaled, index);
+        const AnfisModel original = imex::test::RandomModel(rng, grid, scaled, index);
         CrossCheckCase c{original.name(), imex::ToStaticModel(original).model, {}, {}};
         AnfisModel& m = c.model;
         for (size_t i = 0; integral_bell_shapes && i < m.num_inputs(); ++i) {

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "anfis/core/imex/fis_format.h"
-#include "anfis/core/random.h"
+#include "anfis/core/util/random.h"
 
 namespace anfis::interop_test {
 namespace {

@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/atomic_file.h"
 #include "anfis/core/imex/fis_format.h"
+#include "anfis/core/util/atomic_file.h"
 #include "crosscheck_cases.h"
 
 namespace anfis::interop_test {

@@ -11,7 +11,7 @@
 
 #include "anfis/core/imex/fis_format.h"
 #include "anfis/core/imex/fll_format.h"
-#include "anfis/core/model_json.h"
+#include "anfis/core/model/model_json.h"
 #include "crosscheck_cases.h"
 
 namespace anfis::interop_test {

@@ -11,7 +11,7 @@
 #include <complex>
 #include <vector>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 #include "anfis/plant/plant_parameters.h"
 #include "anfis/plant/three_tank_model.h"
 #include "anfis/runtime/state_feedback.h"

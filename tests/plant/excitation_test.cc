@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/error.h"
-#include "anfis/core/json_cursor.h"
-#include "anfis/core/log.h"
-#include "anfis/core/log_sidecar.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/log/log_sidecar.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/json_cursor.h"
 
 namespace anfis::plant {
 namespace {

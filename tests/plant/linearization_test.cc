@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 #include "anfis/plant/control_design.h"
 #include "anfis/plant/plant_parameters.h"
 #include "anfis/plant/three_tank_model.h"

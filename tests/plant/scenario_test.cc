@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/error.h"
-#include "anfis/core/json_cursor.h"
-#include "anfis/core/log.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/json_cursor.h"
 #include "anfis/plant/simulator.h"
 
 namespace anfis::plant {

@@ -18,55 +18,12 @@
 #include <type_traits>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/log.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/observer_eval.h"
-#include "anfis/core/random.h"
-
-// --- Heap accounting. The link wraps malloc/calloc/realloc (observer.cmake); operator new is
-// replaced too, so that any allocation made by this binary while g_counting is set is counted.
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void NoteAllocation() {
-  if (g_counting.load()) ++g_allocations;
-}
-}  // namespace
-
-extern "C" {
-void* __real_malloc(std::size_t size);
-void* __real_calloc(std::size_t count, std::size_t size);
-void* __real_realloc(void* p, std::size_t size);
-void* __wrap_malloc(std::size_t size) {
-  NoteAllocation();
-  return __real_malloc(size);
-}
-void* __wrap_calloc(std::size_t count, std::size_t size) {
-  NoteAllocation();
-  return __real_calloc(count, size);
-}
-void* __wrap_realloc(void* p, std::size_t size) {
-  NoteAllocation();
-  return __real_realloc(p, size);
-}
-}
-
-// Not inlined, so the compiler cannot pair an inlined free() with a new-expression and warn.
-__attribute__((noinline)) void* operator new(std::size_t size) {
-  NoteAllocation();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void* operator new[](std::size_t size) {
-  NoteAllocation();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete[](void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "anfis/core/log/log.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/model/observer_eval.h"
+#include "anfis/core/util/random.h"
+#include "support/heap_counter.h"
 
 namespace anfis::runtime {
 namespace {
@@ -640,22 +597,22 @@ TEST(DedicatedObserver, StepsDoNotAllocateAndCopiesContinueBitIdentically) {
   double y = 0.0;
   float yf = 0.0f;
   long not_ok = 0;
-  g_allocations = 0;
-  g_counting = true;
+  test::ResetHeapCount();
+  test::SetHeapCounting(true);
   for (std::size_t k = 0; k < 100000; ++k) {
     const std::size_t row = (committed.max_lag + k) % n;
     if (obs.Step(&flat[row * kNumObserverSignals], &y) != ObserverStatus::kOk) ++not_ok;
     if (obs_f.Step(&flat_f[row * kNumObserverSignals], &yf) != ObserverStatus::kOk) ++not_ok;
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  test::SetHeapCounting(false);
+  EXPECT_EQ(test::HeapCount(), 0);
   EXPECT_EQ(not_ok, 0);
   EXPECT_TRUE(std::isfinite(y) && std::isfinite(yf));
-  g_counting = true;  // the counter counts
+  test::SetHeapCounting(true);  // the counter counts
   std::vector<double>* probe = new std::vector<double>(4);
-  g_counting = false;
+  test::SetHeapCounting(false);
   delete probe;
-  EXPECT_GE(g_allocations.load(), 2);
+  EXPECT_GE(test::HeapCount(), 2);
 
   // A copy of the running observer, continued with the same inputs, is the same observer.
   DedicatedObserver<double, FdiCapacity> copy = obs;

@@ -1,7 +1,7 @@
 // The whole FDI (runtime/fdi_system.h) over the committed observers (models/observers, through
 // anfis::FdiObserverSet) and the committed configuration (models/fdi.json), alone and in closed
-// loop with the simulated rig (plant::RunFdiScenario): what Init() refuses, the quiet fault-free
-// steady state, each of the paper's four faults raising its own alarm with the eq. (24)
+// loop with the simulated rig (validation::RunFdiScenario): what Init() refuses, the quiet
+// fault-free steady state, each of the paper's four faults raising its own alarm with the eq. (24)
 // hand-over, the live-zero check that makes F_U decidable, the two f_U modes of Eq. (20), the
 // MMO rewind, re-arming after a disturbance, finite outputs for any finite input, zero heap use,
 // and the float build against the double one.
@@ -22,68 +22,13 @@
 #include <utility>
 #include <vector>
 
-#include "anfis/core/fdi_config.h"
-#include "anfis/core/fdi_observers.h"
-#include "anfis/core/random.h"
-#include "anfis/plant/fdi_loop.h"
+#include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/fdi/fdi_observers.h"
+#include "anfis/core/util/random.h"
 #include "anfis/plant/scenario.h"
 #include "anfis/plant/three_tank_model.h"
-
-// ---- Heap accounting: malloc/calloc/realloc are wrapped at link time (fdi_system.cmake), and
-// operator new is replaced, since libstdc++'s own new would call the unwrapped malloc.
-namespace {
-std::atomic<bool> g_heap_watch{false};
-std::atomic<long> g_heap_calls{0};
-void OnHeapCall() {
-  if (g_heap_watch.load(std::memory_order_relaxed)) g_heap_calls.fetch_add(1);
-}
-}  // namespace
-
-extern "C" {
-void* __real_malloc(std::size_t size);
-void* __real_calloc(std::size_t count, std::size_t size);
-void* __real_realloc(void* p, std::size_t size);
-void* __wrap_malloc(std::size_t size) {
-  OnHeapCall();
-  return __real_malloc(size);
-}
-void* __wrap_calloc(std::size_t count, std::size_t size) {
-  OnHeapCall();
-  return __real_calloc(count, size);
-}
-void* __wrap_realloc(void* p, std::size_t size) {
-  OnHeapCall();
-  return __real_realloc(p, size);
-}
-}
-
-// noinline keeps the compiler from pairing an inlined free() with a new-expression.
-__attribute__((noinline)) void* operator new(std::size_t size) {
-  if (void* p = std::malloc(size > 0 ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void* operator new[](std::size_t size) {
-  if (void* p = std::malloc(size > 0 ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-// The nothrow forms too (std::stable_sort's temporary buffer uses them), so that every new
-// and delete of this binary pairs malloc with free.
-__attribute__((noinline)) void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  return std::malloc(size > 0 ? size : 1);
-}
-__attribute__((noinline)) void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  return std::malloc(size > 0 ? size : 1);
-}
-__attribute__((noinline)) void operator delete(void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-__attribute__((noinline)) void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete[](void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "anfis/validation/fdi_loop.h"
+#include "support/heap_counter.h"
 
 namespace anfis {
 namespace {
@@ -113,7 +58,7 @@ const Committed& TheFdi() {
 using Edit = std::function<void(FdiParameters<double>*)>;
 
 // The FDI in the loop, keeping every output (index k = sample t_k = k Ts).
-class RecordingFdi : public plant::LoopFdi {
+class RecordingFdi : public validation::LoopFdi {
  public:
   explicit RecordingFdi(const FdiTables<double>& tables) : tables_(tables), inner_(&tables_) {}
   bool Init(const double h_cm[3], double u1_pct, double u2_pct) override {
@@ -128,12 +73,12 @@ class RecordingFdi : public plant::LoopFdi {
 
  private:
   FdiTables<double> tables_;
-  plant::FdiInLoop<HostFdiSystem, double> inner_;
+  validation::FdiInLoop<HostFdiSystem, double> inner_;
   std::vector<FdiOutput<double>> outputs_;
 };
 
 struct LoopRun {
-  plant::FdiRunSummary summary;
+  validation::FdiRunSummary summary;
   std::vector<FdiOutput<double>> out;
   // First sample at or after `from` where `pred` holds, or out.size().
   std::size_t First(const std::function<bool(const FdiOutput<double>&)>& pred,
@@ -150,9 +95,9 @@ LoopRun RunLoop(const plant::Scenario& scenario, const Edit& edit = {}) {
   if (edit) edit(&tables.params);
   RecordingFdi fdi(tables);
   LoopRun run;
-  plant::FdiRunOptions options;
+  validation::FdiRunOptions options;
   options.keep_trace = false;
-  run.summary = plant::RunFdiScenario(scenario, &fdi, options);
+  run.summary = validation::RunFdiScenario(scenario, &fdi, options);
   run.out = fdi.TakeOutputs();
   return run;
 }
@@ -409,9 +354,9 @@ TEST(FdiSystemLoopTest, EachFaultRaisesItsOwnAlarmAndHandsOverBumpless) {
   for (const FaultCase& f : kFaults) {
     SCOPED_TRACE(f.scenario);
     const LoopRun run = RunLoop(FdiScenario(f.scenario));
-    const plant::FdiRunSummary& s = run.summary;
+    const validation::FdiRunSummary& s = run.summary;
     ASSERT_GT(s.fault_at_s, 0);
-    EXPECT_EQ(s.alarm, f.alarm) << plant::ActuatorFaultName(s.alarm);
+    EXPECT_EQ(s.alarm, f.alarm) << validation::ActuatorFaultName(s.alarm);
     EXPECT_TRUE(s.alarm_correct);
     EXPECT_EQ(s.false_alarms, 0);
     EXPECT_EQ(s.sensor_alarm, -1);
@@ -699,7 +644,7 @@ TEST(FdiSystemLoopTest, SetPointStepDuringACompensatedDrainRaisesNoAlarm) {
     ASSERT_TRUE(run.out[1139].f_act);
     ASSERT_TRUE(run.out[1140].mmo_active);
     EXPECT_EQ(run.summary.alarm, ActuatorFault::kNone)
-        << plant::ActuatorFaultName(run.summary.alarm) << " at " << run.summary.alarm_s;
+        << validation::ActuatorFaultName(run.summary.alarm) << " at " << run.summary.alarm_s;
     EXPECT_EQ(run.summary.sensor_alarm, -1);
   }
 }
@@ -713,7 +658,7 @@ TEST(FdiSystemLoopTest, DrainAtASetPointStepLooksLikeAStuckValve) {
   s.sim.seed = 4201;
   const LoopRun run = RunLoop(s);
   EXPECT_EQ(run.summary.alarm, ActuatorFault::kStuckAtLastPosition)
-      << plant::ActuatorFaultName(run.summary.alarm);
+      << validation::ActuatorFaultName(run.summary.alarm);
   EXPECT_GT(run.summary.alarm_s, 300);
   EXPECT_LT(run.summary.alarm_s, 360);
 }
@@ -772,8 +717,8 @@ TEST(FdiSystemTest, InitAndStepsAllocateNothing) {
   FdiInput<double> in{};
   FdiOutput<double> out{};
   bool finite = true, mmo_ran = false;
-  g_heap_calls = 0;
-  g_heap_watch = true;
+  test::ResetHeapCount();
+  test::SetHeapCounting(true);
   const FdiInitStatus status = fdi->Init(t, h, 43.5, 10);
   for (int k = 0; k < 10000; ++k) {
     in = RandomInput(&rng, false);
@@ -781,17 +726,17 @@ TEST(FdiSystemTest, InitAndStepsAllocateNothing) {
     finite = finite && std::isfinite(out.u1_cmd_pct) && std::isfinite(out.u2_cmd_pct);
     mmo_ran = mmo_ran || out.mmo_active;
   }
-  g_heap_watch = false;
+  test::SetHeapCounting(false);
   EXPECT_EQ(status, FdiInitStatus::kOk);
-  EXPECT_EQ(g_heap_calls.load(), 0);
+  EXPECT_EQ(test::HeapCount(), 0);
   EXPECT_TRUE(finite);
   EXPECT_TRUE(mmo_ran);  // the replay and the MMO copies were counted too
   // The accounting itself works: an allocation while watching is seen.
-  g_heap_calls = 0;
-  g_heap_watch = true;
+  test::ResetHeapCount();
+  test::SetHeapCounting(true);
   auto probe = std::make_unique<std::vector<double>>(100);
-  g_heap_watch = false;
-  EXPECT_GT(g_heap_calls.load(), 0);
+  test::SetHeapCounting(false);
+  EXPECT_GT(test::HeapCount(), 0);
 }
 
 TEST(FdiSystemTest, RandomAndHugeInputsGiveFiniteOutputs) {
@@ -900,10 +845,10 @@ TEST(FdiSystemFloatTest, FloatBuildRaisesTheSameAlarms) {
   for (const FaultCase& c : kFaults) {
     SCOPED_TRACE(c.scenario);
     const plant::Scenario s = FdiScenario(c.scenario);
-    plant::FdiInLoop<FloatHostFdiSystem, float> fdi(&f.tables);
-    plant::FdiRunOptions options;
+    validation::FdiInLoop<FloatHostFdiSystem, float> fdi(&f.tables);
+    validation::FdiRunOptions options;
     options.keep_trace = false;
-    const plant::FdiRunSummary in_float = plant::RunFdiScenario(s, &fdi, options);
+    const validation::FdiRunSummary in_float = validation::RunFdiScenario(s, &fdi, options);
     const LoopRun in_double = RunLoop(s);
     EXPECT_EQ(in_float.alarm, c.alarm);
     // Rounding to float moves the decisions by a few samples at most.
@@ -1023,11 +968,11 @@ TEST(FdiSystemFloatTest, ConvertFdiOutputKeepsTheDetectionFunction) {
   EXPECT_EQ(d.detection, double(o.detection));
   // The same seen from the loop: the float FDI's largest fault-free detection function.
   const FloatFdi f(TheFdi().Tables());
-  plant::FdiInLoop<FloatHostFdiSystem, float> fdi(&f.tables);
-  plant::FdiRunOptions options;
+  validation::FdiInLoop<FloatHostFdiSystem, float> fdi(&f.tables);
+  validation::FdiRunOptions options;
   options.keep_trace = false;
-  const plant::FdiRunSummary in_float =
-      plant::RunFdiScenario(FdiScenario("no-fault"), &fdi, options);
+  const validation::FdiRunSummary in_float =
+      validation::RunFdiScenario(FdiScenario("no-fault"), &fdi, options);
   EXPECT_GT(in_float.max_detection_fault_free, 0);
 }
 

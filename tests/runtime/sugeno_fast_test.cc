@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/model_json.h"
-#include "anfis/core/random.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/model/model_json.h"
+#include "anfis/core/util/random.h"
 #include "anfis/runtime/sugeno.h"
 
 namespace anfis::runtime {

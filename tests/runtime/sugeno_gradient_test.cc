@@ -16,51 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/random.h"
-
-// --- Heap accounting (malloc/calloc/realloc wrapped at link time, operator new replaced) while
-// g_counting is set.
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void CountAllocation() {
-  if (g_counting.load()) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-extern "C" {
-void* __real_malloc(std::size_t size);
-void* __real_calloc(std::size_t count, std::size_t size);
-void* __real_realloc(void* p, std::size_t size);
-void* __wrap_malloc(std::size_t size) {
-  CountAllocation();
-  return __real_malloc(size);
-}
-void* __wrap_calloc(std::size_t count, std::size_t size) {
-  CountAllocation();
-  return __real_calloc(count, size);
-}
-void* __wrap_realloc(void* p, std::size_t size) {
-  CountAllocation();
-  return __real_realloc(p, size);
-}
-}
-
-#define ANFIS_TEST_NOINLINE __attribute__((noinline))
-ANFIS_TEST_NOINLINE void* operator new(std::size_t size) {
-  CountAllocation();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-ANFIS_TEST_NOINLINE void* operator new[](std::size_t size) {
-  CountAllocation();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-ANFIS_TEST_NOINLINE void operator delete(void* p) noexcept { std::free(p); }
-ANFIS_TEST_NOINLINE void operator delete[](void* p) noexcept { std::free(p); }
-ANFIS_TEST_NOINLINE void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-ANFIS_TEST_NOINLINE void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "anfis/core/util/random.h"
+#include "support/heap_counter.h"
 
 namespace anfis::runtime {
 
@@ -410,17 +367,17 @@ TEST(SugenoGradient, DoesNotAllocate) {
   const std::vector<double> xg = RandomInput(g, &rng, 0.2);
   double y = 0.0;
   int ok = 0;
-  g_allocations.store(0);
-  g_counting.store(true);
+  test::ResetHeapCount();
+  test::SetHeapCounting(true);
   for (int k = 0; k < 10; ++k) {
     ok += SugenoEvaluateWithGradient(sv, xs.data(), ws.data(), &y, premise.data(),
                                      consequent.data()) == SugenoStatus::kOk;
     ok += SugenoEvaluateWithGradient(gv, xg.data(), ws.data(), &y, premise.data(),
                                      consequent.data()) == SugenoStatus::kOk;
   }
-  g_counting.store(false);
+  test::SetHeapCounting(false);
   EXPECT_EQ(ok, 20);
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(test::HeapCount(), 0);
 }
 
 }  // namespace

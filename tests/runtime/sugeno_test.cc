@@ -13,52 +13,8 @@
 #include <new>
 #include <vector>
 
-#include "anfis/core/random.h"
-
-// --- Heap accounting: every operator new and every malloc/calloc/realloc made from this binary's
-// own objects (the runtime headers are inlined here) while g_counting is set.
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void CountAllocation() {
-  if (g_counting.load()) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-extern "C" {
-void* __real_malloc(std::size_t size);
-void* __real_calloc(std::size_t count, std::size_t size);
-void* __real_realloc(void* p, std::size_t size);
-void* __wrap_malloc(std::size_t size) {
-  CountAllocation();
-  return __real_malloc(size);
-}
-void* __wrap_calloc(std::size_t count, std::size_t size) {
-  CountAllocation();
-  return __real_calloc(count, size);
-}
-void* __wrap_realloc(void* p, std::size_t size) {
-  CountAllocation();
-  return __real_realloc(p, size);
-}
-}
-
-// Out of line, so that the compiler does not pair an inlined free() with a new-expression.
-#define ANFIS_TEST_NOINLINE __attribute__((noinline))
-ANFIS_TEST_NOINLINE void* operator new(std::size_t size) {
-  CountAllocation();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-ANFIS_TEST_NOINLINE void* operator new[](std::size_t size) {
-  CountAllocation();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-ANFIS_TEST_NOINLINE void operator delete(void* p) noexcept { std::free(p); }
-ANFIS_TEST_NOINLINE void operator delete[](void* p) noexcept { std::free(p); }
-ANFIS_TEST_NOINLINE void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-ANFIS_TEST_NOINLINE void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "anfis/core/util/random.h"
+#include "support/heap_counter.h"
 
 namespace anfis::runtime {
 namespace {
@@ -687,8 +643,8 @@ TEST(Sugeno, EvaluationDoesNotAllocate) {
   Jet yj;
   const double far[3] = {1e300, -1e300, 0.0};
 
-  g_allocations = 0;
-  g_counting = true;
+  test::ResetHeapCount();
+  test::SetHeapCounting(true);
   for (int k = 0; k < 100; ++k) {
     SugenoEvaluate(view, x.data(), ws, &y);
     SugenoEvaluate(view, far, ws, &y);
@@ -698,16 +654,16 @@ TEST(Sugeno, EvaluationDoesNotAllocate) {
     SugenoEvaluate(view_j, xj, wsj, &yj);
     ValidateSugenoView(view);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  test::SetHeapCounting(false);
+  EXPECT_EQ(test::HeapCount(), 0);
   EXPECT_TRUE(std::isfinite(y) && std::isfinite(yf) && std::isfinite(yj.a));
 
   // The counter itself works.
-  g_counting = true;
+  test::SetHeapCounting(true);
   std::vector<double>* probe = new std::vector<double>(10);
-  g_counting = false;
+  test::SetHeapCounting(false);
   delete probe;
-  EXPECT_GE(g_allocations.load(), 2);
+  EXPECT_GE(test::HeapCount(), 2);
 }
 
 // What generated firmware code looks like: constexpr tables, a constexpr view, a fixed workspace.

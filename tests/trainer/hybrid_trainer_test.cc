@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "anfis/core/error.h"
-#include "anfis/core/random.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/random.h"
 #include "anfis/trainer/initialization.h"
 #include "anfis/trainer/premise.h"
 

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <vector>
 
-#include "anfis/core/error.h"
-#include "anfis/core/random.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/random.h"
 #include "anfis/runtime/membership.h"
 
 namespace anfis::trainer {

@@ -8,9 +8,9 @@
 #include <cstring>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/error.h"
-#include "anfis/core/random.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/random.h"
 
 namespace anfis::trainer {
 namespace {

@@ -1,4 +1,4 @@
-// Jang's Mackey-Glass benchmark (../shared/benchmarks/mackey-glass/, see its README): 4 inputs
+// Jang's Mackey-Glass benchmark (data/benchmarks/mackey-glass/, see its README): 4 inputs
 // x(t-18), x(t-12), x(t-6), x(t) -> x(t+6), 500 training and 500 checking rows. With 2 MFs per
 // input (16 rules, grid) the hybrid learner must reach the accuracy of Jang's published model
 // (0.00148 train / 0.00163 check RMSE): the checking RMSE bound below fails CI on a regression.
@@ -15,7 +15,7 @@
 namespace anfis::trainer {
 namespace {
 
-constexpr char kDir[] = "../shared/benchmarks/mackey-glass/";
+constexpr char kDir[] = "data/benchmarks/mackey-glass/";
 
 // Whitespace-separated numbers, 5 per row.
 Dataset ReadSet(const std::string& path) {
@@ -35,9 +35,8 @@ Dataset ReadSet(const std::string& path) {
 TEST(MackeyGlassTest, TwoGaussianMfsPerInputReachJangsCheckingError) {
   const std::string trn = std::string(kDir) + "jang-example4-data.trn";
   const std::string chk = std::string(kDir) + "jang-example4-data.chk";
-  if (!std::filesystem::exists(trn) || !std::filesystem::exists(chk)) {
-    GTEST_SKIP() << "benchmark data not found: " << trn << " (run from the repository root)";
-  }
+  ASSERT_TRUE(std::filesystem::exists(trn) && std::filesystem::exists(chk))
+      << "benchmark data not found: " << trn << " (tests run from the repository root)";
   const Dataset train = ReadSet(trn);
   const Dataset check = ReadSet(chk);
   ASSERT_EQ(train.num_samples(), 500u);

@@ -8,8 +8,8 @@
 #include <limits>
 #include <vector>
 
-#include "anfis/core/error.h"
-#include "anfis/core/random.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/random.h"
 #include "anfis/trainer/hybrid_trainer.h"
 #include "anfis/trainer/initialization.h"
 #include "anfis/trainer/premise.h"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 
 namespace anfis::trainer {
 namespace {

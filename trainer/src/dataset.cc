@@ -4,7 +4,7 @@
 #include <set>
 #include <string>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 
 namespace anfis::trainer {
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 #include "anfis/trainer/premise.h"
 
 namespace anfis::trainer {

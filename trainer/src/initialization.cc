@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 #include "parallel.h"
 
 namespace anfis::trainer {

@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 #include "parallel.h"
 
 namespace anfis::trainer {

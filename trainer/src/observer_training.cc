@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/error.h"
-#include "anfis/core/json_cursor.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/json_cursor.h"
 #include "anfis/trainer/dataset.h"
 #include "anfis/trainer/initialization.h"
 

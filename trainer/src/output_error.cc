@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 #include "anfis/runtime/sugeno.h"
 #include "anfis/runtime/sugeno_gradient.h"
 #include "anfis/trainer/premise.h"

@@ -23,7 +23,7 @@
 #include <memory>
 #include <vector>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 #include "anfis/runtime/sugeno_gradient.h"
 #include "parallel.h"
 

@@ -12,7 +12,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 
 namespace anfis::trainer {
 namespace {

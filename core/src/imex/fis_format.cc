@@ -10,11 +10,11 @@
 #include <system_error>
 #include <utility>
 
-#include "../text_cells.h"
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
+#include "../log/text_cells.h"
 #include "anfis/core/imex/static_model.h"
-#include "anfis/core/version.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/version.h"
 
 namespace anfis::imex {
 

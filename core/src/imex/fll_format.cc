@@ -9,10 +9,10 @@
 #include <set>
 #include <utility>
 
-#include "anfis/core/atomic_file.h"
-#include "anfis/core/error.h"
 #include "anfis/core/imex/static_model.h"
-#include "anfis/core/version.h"
+#include "anfis/core/util/atomic_file.h"
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/version.h"
 #include "anfis/runtime/sugeno.h"
 
 namespace anfis::imex {

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "anfis/core/error.h"
+#include "anfis/core/util/error.h"
 
 namespace anfis::imex {
 

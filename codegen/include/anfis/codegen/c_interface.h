@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "anfis/codegen/emitter.h"
-#include "anfis/core/fdi_config.h"
+#include "anfis/core/fdi/fdi_config.h"
 
 namespace anfis::codegen {
 

@@ -26,8 +26,8 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/fdi_config.h"
-#include "anfis/core/fdi_observers.h"
+#include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/fdi/fdi_observers.h"
 
 namespace anfis::codegen {
 

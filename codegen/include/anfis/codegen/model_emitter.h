@@ -27,7 +27,7 @@
 #pragma once
 
 #include "anfis/codegen/emitter.h"
-#include "anfis/core/anfis_model.h"
+#include "anfis/core/model/anfis_model.h"
 
 namespace anfis::codegen {
 

@@ -41,9 +41,9 @@
 #include <utility>
 #include <vector>
 
-#include "anfis/core/log.h"
-#include "anfis/core/log_sidecar.h"
-#include "anfis/core/random.h"
+#include "anfis/core/log/log.h"
+#include "anfis/core/log/log_sidecar.h"
+#include "anfis/core/util/random.h"
 #include "anfis/plant/plant_parameters.h"
 #include "anfis/plant/three_tank_model.h"
 

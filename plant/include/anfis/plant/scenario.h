@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/log.h"
+#include "anfis/core/log/log.h"
 #include "anfis/plant/control_design.h"
 #include "anfis/plant/plant_parameters.h"
 #include "anfis/plant/simulator.h"

@@ -27,7 +27,7 @@
 #include <cstdint>
 #include <string>
 
-#include "anfis/core/random.h"
+#include "anfis/core/util/random.h"
 #include "anfis/plant/plant_parameters.h"
 #include "anfis/plant/three_tank_model.h"
 

@@ -11,9 +11,9 @@
 // F as SugenoEvaluateFast, the same eqs. (10)-(15) without per-sample divisions; one without
 // them (e.g. bell MFs) runs SugenoEvaluate. Bind checks that the reciprocals are those of the
 // model, so the fast path keeps every guarantee below.
-// This is the free run of the host reference anfis::EvaluateObserver (core/observer_eval.h): Push
-// the first L = max lag samples with a sensor reading as the estimate, then Step. The host stops
-// at a divergence; the firmware cannot, so it clamps to the band (kSaturated) instead.
+// This is the free run of the host reference anfis::EvaluateObserver (core/model/observer_eval.h):
+// Push the first L = max lag samples with a sensor reading as the estimate, then Step. The host
+// stops at a divergence; the firmware cannot, so it clamps to the band (kSaturated) instead.
 //
 // History: a ring of the last kMaxLag + 1 samples (5 signals and the estimate each). The first
 // Push or Step after Bind/Reset fills the whole ring with its sample (a steady-state start), so a

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/table.h"
+#include "anfis/core/log/table.h"
 
 namespace anfis::trainer {
 
@@ -32,7 +32,7 @@ struct Dataset {
   static Dataset FromTable(const Eigen::MatrixXd& table, std::vector<std::string> names = {});
 
   // The same samples as core's row-major RegressionData (a table's columns, an observer's
-  // series-parallel regressors; core/table.h, core/observer_data.h).
+  // series-parallel regressors; core/log/table.h, core/model/observer_data.h).
   static Dataset FromRegressionData(const RegressionData& data);
 
   // Throws anfis::Error(where, ...) on inconsistent sizes, an empty set, missing or duplicate

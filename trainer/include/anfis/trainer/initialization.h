@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
+#include "anfis/core/model/anfis_model.h"
 #include "anfis/runtime/membership.h"
 #include "anfis/trainer/dataset.h"
 #include "anfis/trainer/least_squares.h"

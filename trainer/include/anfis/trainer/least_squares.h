@@ -18,7 +18,7 @@
 #include <cstddef>
 #include <string>
 
-#include "anfis/core/anfis_model.h"
+#include "anfis/core/model/anfis_model.h"
 #include "anfis/trainer/dataset.h"
 
 namespace anfis::trainer {

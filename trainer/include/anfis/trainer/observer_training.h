@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
-#include "anfis/core/observer_data.h"
+#include "anfis/core/model/anfis_model.h"
+#include "anfis/core/model/observer_data.h"
 #include "anfis/trainer/hybrid_trainer.h"
 #include "anfis/trainer/output_error.h"
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
+#include "anfis/core/model/anfis_model.h"
 #include "anfis/trainer/dataset.h"
 #include "anfis/trainer/hybrid_trainer.h"
 

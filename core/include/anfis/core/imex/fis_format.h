@@ -47,8 +47,8 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
 #include "anfis/core/imex/static_model.h"
+#include "anfis/core/model/anfis_model.h"
 
 namespace anfis::imex {
 
@@ -65,8 +65,8 @@ struct FisImport {
 // The .fis text of a valid model (throws Error for an invalid one, or when names cannot be told
 // apart in the file).
 FisExport WriteFis(const AnfisModel& model, const ExportOptions& options = {});
-// WriteFis, then writes the text atomically (core/atomic_file.h); `path` is left as it was on any
-// failure. Returns the export report.
+// WriteFis, then writes the text atomically (core/util/atomic_file.h); `path` is left as it was on
+// any failure. Returns the export report.
 FisExport WriteFisFile(const AnfisModel& model, const std::string& path,
                        const ExportOptions& options = {});
 

@@ -41,8 +41,8 @@
 #include <string>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
 #include "anfis/core/imex/static_model.h"
+#include "anfis/core/model/anfis_model.h"
 
 namespace anfis::imex {
 

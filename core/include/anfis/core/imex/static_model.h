@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "anfis/core/anfis_model.h"
+#include "anfis/core/model/anfis_model.h"
 
 namespace anfis::imex {
 

@@ -1,0 +1,8 @@
+# What people read: pictures with gnuplot, progress output and summary tables, JUnit XML and
+# Markdown (docs/architecture.md).
+anfis_add_library(anfis_report
+  SOURCES
+    src/junit.cc
+    src/plot.cc
+    src/progress.cc
+  DEPS anfis_core)

@@ -1,2 +1,0 @@
-anfis_add_test(plant_linearization_test SOURCES linearization_test.cc DEPS anfis_plant_control)
-anfis_add_test(plant_control_design_test SOURCES control_design_test.cc DEPS anfis_plant_control)

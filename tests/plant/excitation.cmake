@@ -1,1 +1,0 @@
-anfis_add_test(plant_excitation_test SOURCES excitation_test.cc DEPS anfis_plant_excitation)

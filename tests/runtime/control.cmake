@@ -1,1 +1,0 @@
-anfis_add_test(runtime_state_feedback_test SOURCES state_feedback_test.cc DEPS anfis_runtime)

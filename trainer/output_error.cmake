@@ -1,1 +1,0 @@
-target_sources(anfis_trainer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/output_error.cc)

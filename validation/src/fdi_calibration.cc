@@ -1,0 +1,314 @@
+#include "anfis/validation/fdi_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "anfis/core/util/error.h"
+#include "anfis/core/util/json_cursor.h"
+#include "anfis/plant/control_design.h"
+#include "anfis/plant/three_tank_model.h"
+
+namespace anfis::validation {
+
+namespace {
+
+using runtime::ActuatorFault;
+constexpr double kOff = 1e300;  // a threshold nothing reaches
+const char* const kLetters[4] = {"A", "B", "C", "U"};
+
+const std::vector<double>& Column(const Log& log, const std::string& name) {
+  for (size_t c = 0; c < log.columns.size(); ++c) {
+    if (log.columns[c] == name) return log.values[c];
+  }
+  throw Error("calibration trace", "no column " + name);
+}
+
+int MatchingModel(ActuatorFault f) {
+  switch (f) {
+    case ActuatorFault::kStuckAtMinimum:
+    case ActuatorFault::kControllerFailure:
+      return 0;  // A: CV1 delivers nothing
+    case ActuatorFault::kStuckAtMaximum:
+      return 1;
+    case ActuatorFault::kStuckAtLastPosition:
+      return 2;
+    case ActuatorFault::kNone:
+      break;
+  }
+  return 3;
+}
+
+ActuatorFault ParseFault(const JsonCursor& c) {
+  const std::string name = c.Choice(
+      {"stuck_at_minimum", "stuck_at_maximum", "stuck_at_last_position", "controller_failure"});
+  for (ActuatorFault f : {ActuatorFault::kStuckAtMinimum, ActuatorFault::kStuckAtMaximum,
+                          ActuatorFault::kStuckAtLastPosition, ActuatorFault::kControllerFailure}) {
+    if (name == ActuatorFaultName(f)) return f;
+  }
+  return ActuatorFault::kNone;
+}
+
+plant::Scenario LoadAt(const JsonCursor& c) {
+  try {
+    return plant::LoadScenario(c.String());
+  } catch (const Error& e) {
+    throw Error(c.where() + ": " + e.where(), e.what_only());
+  }
+}
+
+runtime::StateFeedbackConfig<double> Loop(const runtime::StateFeedbackGains<double>& g,
+                                          const runtime::StateFeedbackConfig<double>& like) {
+  runtime::StateFeedbackConfig<double> c = like;
+  c.gains = g;
+  return c;
+}
+
+Log Run(const plant::Scenario& s, const FdiConfig& config, const CalibrationFdiFactory& factory,
+        FdiRunSummary* summary) {
+  auto fdi = factory.Make(config);
+  Log trace;
+  *summary = RunFdiScenario(s, fdi.get(), FdiRunOptions{}, &trace);
+  return trace;
+}
+
+}  // namespace
+
+FdiCalibrationSettings FdiCalibrationSettings::FromConfig(const FdiConfig& config) {
+  const JsonCursor root =
+      JsonCursor::Parse(config.calibration.dump(), config.source + ": /calibration");
+  root.RequireObject();
+  const JsonCursor c = root["settings"];
+  c.RequireObject();
+  c.RejectUnknownKeys({"fault_free", "perturbed", "faults", "design_set_point_cm",
+                       "detection_margin", "sensor_margin", "mmo_margin", "mmo_window_s"});
+  FdiCalibrationSettings s;
+  const JsonCursor ff = c["fault_free"];
+  if (ff.Size() == 0) ff.Fail("needs at least one fault-free scenario");
+  for (size_t i = 0; i < ff.Size(); ++i) {
+    s.fault_free_paths.push_back(ff[i].String());
+    s.fault_free.push_back(LoadAt(ff[i]));
+  }
+  if (c.Has("perturbed")) {
+    const JsonCursor pt = c["perturbed"];
+    for (size_t i = 0; i < pt.Size(); ++i) {
+      s.perturbed_paths.push_back(pt[i].String());
+      s.perturbed.push_back(LoadAt(pt[i]));
+    }
+  }
+  const JsonCursor faults = c["faults"];
+  if (faults.Size() == 0) faults.Fail("needs at least one fault scenario");
+  for (size_t i = 0; i < faults.Size(); ++i) {
+    const JsonCursor f = faults[i];
+    f.RequireObject();
+    f.RejectUnknownKeys({"scenario", "fault"});
+    s.faults.push_back({f["scenario"].String(), LoadAt(f["scenario"]), ParseFault(f["fault"])});
+  }
+  s.design_set_point_cm = c.NumberOr("design_set_point_cm", s.design_set_point_cm);
+  s.detection_margin = c.NumberOr("detection_margin", s.detection_margin);
+  s.sensor_margin = c.NumberOr("sensor_margin", s.sensor_margin);
+  s.mmo_margin = c.NumberOr("mmo_margin", s.mmo_margin);
+  s.mmo_window_s = c.NumberOr("mmo_window_s", s.mmo_window_s);
+  for (double m : {s.detection_margin, s.sensor_margin, s.mmo_margin}) {
+    if (!(m >= 1)) c.Fail("margins must be >= 1");
+  }
+  if (!(s.mmo_window_s > 0)) c["mmo_window_s"].Fail("must be > 0");
+  return s;
+}
+
+nlohmann::json FdiCalibrationSettings::ToJson() const {
+  nlohmann::json j;
+  j["fault_free"] = fault_free_paths;
+  j["perturbed"] = perturbed_paths;
+  nlohmann::json f = nlohmann::json::array();
+  for (const auto& r : faults)
+    f.push_back({{"scenario", r.scenario_path}, {"fault", ActuatorFaultName(r.fault)}});
+  j["faults"] = f;
+  j["design_set_point_cm"] = design_set_point_cm;
+  j["detection_margin"] = detection_margin;
+  j["sensor_margin"] = sensor_margin;
+  j["mmo_margin"] = mmo_margin;
+  j["mmo_window_s"] = mmo_window_s;
+  return j;
+}
+
+std::string FdiCalibrationSummary::BriefReport() const {
+  const auto& p = config.params;
+  char buf[512];
+  std::snprintf(
+      buf, sizeof buf,
+      "detection threshold %.6g; MMO thresholds (A/B/C/U, cm): %.3f/%.3f/%.3f/%.3f, "
+      "%.3f/%.3f/%.3f/%.3f, %.3f/%.3f/%.3f/%.3f",
+      p.actuator.eta_a_threshold, p.mmo_thresholds[0].gamma_a, p.mmo_thresholds[0].gamma_b,
+      p.mmo_thresholds[0].gamma_c, p.mmo_thresholds[0].gamma_u, p.mmo_thresholds[1].gamma_a,
+      p.mmo_thresholds[1].gamma_b, p.mmo_thresholds[1].gamma_c, p.mmo_thresholds[1].gamma_u,
+      p.mmo_thresholds[2].gamma_a, p.mmo_thresholds[2].gamma_b, p.mmo_thresholds[2].gamma_c,
+      p.mmo_thresholds[2].gamma_u);
+  return buf;
+}
+
+FdiCalibrationSummary CalibrateFdi(const FdiConfig& start, const FdiCalibrationSettings& s,
+                                   const CalibrationFdiFactory& factory) {
+  FdiConfig config = start;
+  runtime::FdiParameters<double>& p = config.params;
+  nlohmann::json measured;
+
+  // 1. Gains at the design set point (docs/control.md).
+  const plant::PlantParameters& plant = s.fault_free.front().plant;
+  const plant::OperatingPoint op1 =
+      plant::SolveOperatingPointForH3(plant, s.design_set_point_cm, p.u2_held_pct);
+  plant::ControlDesignOptions o1;
+  o1.input = plant::ControlInput::kU1;
+  o1.sample_time_s = config.sample_time_s;
+  p.u1_control = Loop(plant::DesignStateFeedback(plant, op1, o1), p.u1_control);
+  const plant::OperatingPoint op2 =
+      plant::SolveOperatingPointForH3WithU2(plant, s.design_set_point_cm, 0.0);
+  plant::ControlDesignOptions o2;
+  o2.input = plant::ControlInput::kU2;
+  o2.sample_time_s = config.sample_time_s;
+  p.u2_control = Loop(plant::DesignStateFeedback(plant, op2, o2), p.u2_control);
+
+  // 2. Fault-free maxima with every alarm off.
+  FdiConfig quiet = config;
+  quiet.params.actuator.eta_a_threshold = kOff;
+  quiet.params.live_zero_enabled = false;
+  for (auto& row : quiet.params.sensor_alarms.threshold) {
+    for (double& v : row) v = kOff;
+  }
+  const double skip_s = std::max(static_cast<double>(p.actuator.hold_off),
+                                 static_cast<double>(p.sensor_alarms.hold_off)) *
+                        config.sample_time_s;
+  double max_detection = 0;
+  double max_eta[3][3] = {};
+  std::vector<const plant::Scenario*> all_quiet;
+  for (const plant::Scenario& sc : s.fault_free) all_quiet.push_back(&sc);
+  for (const plant::Scenario& sc : s.perturbed) all_quiet.push_back(&sc);
+  for (size_t r = 0; r < all_quiet.size(); ++r) {
+    FdiRunSummary sum;
+    const Log trace = Run(*all_quiet[r], quiet, factory, &sum);
+    const auto& t = Column(trace, "t_s");
+    const auto& d = Column(trace, "detection");
+    // F_ACT may rise in a perturbed run (the MMOs reject it); a sensor alarm may not.
+    for (size_t k = 0; k < t.size() && r < s.fault_free.size(); ++k) {
+      if (t[k] >= skip_s) max_detection = std::max(max_detection, d[k]);
+    }
+    for (int i = 0; i < 3; ++i) {
+      for (int m = 0; m < 3; ++m) {
+        const auto& e = Column(trace, "eta_" + std::to_string(m + 1) + std::to_string(i + 1));
+        for (size_t k = 0; k < t.size(); ++k) {
+          if (t[k] >= skip_s) max_eta[i][m] = std::max(max_eta[i][m], e[k]);
+        }
+      }
+    }
+  }
+  if (!(max_detection > 0))
+    throw Error("calibration", "the detection function is 0 in every fault-free run");
+  p.actuator.eta_a_threshold = s.detection_margin * max_detection;
+  nlohmann::json eta = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) {
+    for (int m = 0; m < 3; ++m) {
+      p.sensor_alarms.threshold[i][m] =
+          std::max(s.sensor_margin * s.sensor_margin * max_eta[i][m], 1e-6);
+    }
+    eta.push_back({max_eta[i][0], max_eta[i][1], max_eta[i][2]});
+  }
+  measured["fault_free_max_detection"] = max_detection;
+  measured["fault_free_max_sensor_eta"] = eta;
+
+  // 3. MMO errors after F_ACT: the matching model in the fault runs, U in the fault-free runs.
+  FdiConfig probe = config;
+  for (auto& g : probe.params.mmo_thresholds) g = {kOff, kOff, kOff, kOff};  // no alarm
+  probe.params.mmo_separation_cm = 0;  // nor identification by separation
+  double match[3][4] = {};
+  bool seen[3][4] = {};
+  nlohmann::json fault_runs = nlohmann::json::array();
+  auto window_max = [&](const Log& trace, double from_s, int i, int model) {
+    const auto& t = Column(trace, "t_s");
+    const auto& f = Column(trace, "mmo" + std::to_string(i + 1) + "_f_" + kLetters[model]);
+    double m = 0;
+    for (size_t k = 0; k < t.size(); ++k) {
+      if (t[k] >= from_s && t[k] <= from_s + s.mmo_window_s) m = std::max(m, f[k]);
+    }
+    return m;
+  };
+  for (const CalibrationFaultRun& r : s.faults) {
+    FdiRunSummary sum;
+    const Log trace = Run(r.scenario, probe, factory, &sum);
+    if (sum.detection_s < 0) {
+      throw Error("calibration: " + r.scenario_path,
+                  "F_ACT never set with the calibrated detection threshold");
+    }
+    const int model = MatchingModel(r.fault);
+    nlohmann::json run = {{"scenario", r.scenario_path}, {"f_act_s", sum.detection_s}};
+    nlohmann::json maxima = nlohmann::json::array();
+    for (int i = 0; i < 3; ++i) {
+      const double m = window_max(trace, sum.detection_s, i, model);
+      match[i][model] = std::max(match[i][model], m);
+      seen[i][model] = true;
+      maxima.push_back(m);
+    }
+    run["matching_model"] = kLetters[model];
+    run["max_matching_error_cm"] = maxima;
+    fault_runs.push_back(run);
+  }
+  // U is the dedicated observer replayed with the actual inputs, so its error function over a
+  // window starting at t0 is |e(t) - e(t0)| with e = x - x_hat of the dedicated observer itself:
+  // measured on the fault-free traces at every start t0 after the hold-off.
+  const char* const kLevel[3] = {"h1_cm", "h2_cm", "h3_cm"};
+  for (const plant::Scenario& sc : s.fault_free) {
+    FdiRunSummary sum;
+    const Log trace = Run(sc, quiet, factory, &sum);
+    const auto& t = Column(trace, "t_s");
+    for (int i = 0; i < 3; ++i) {
+      const size_t slot = p.mmo_observer[i];
+      const auto& x = Column(trace, kLevel[runtime::ObserverSlotState(slot)]);
+      const auto& xh = Column(trace, FdiObserverNames()[slot] + "_cm");
+      const size_t w = static_cast<size_t>(std::llround(s.mmo_window_s / config.sample_time_s));
+      for (size_t k0 = 0; k0 < t.size(); ++k0) {
+        if (t[k0] < skip_s) continue;
+        const double e0 = x[k0] - xh[k0];
+        for (size_t k = k0; k < t.size() && k <= k0 + w; ++k) {
+          match[i][3] = std::max(match[i][3], std::fabs(x[k] - xh[k] - e0));
+        }
+      }
+      seen[i][3] = true;
+    }
+  }
+  nlohmann::json gammas = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) {
+    double g[4];
+    double largest = 0;
+    for (int m = 0; m < 3; ++m) {
+      if (!seen[i][m]) {
+        throw Error("calibration", std::string("no fault run in which model ") + kLetters[m] +
+                                       " matches: add one to /calibration/settings/faults");
+      }
+      g[m] = std::max(s.mmo_margin * match[i][m], 0.05);
+      largest = std::max(largest, g[m]);
+    }
+    g[3] = seen[i][3] ? std::max(s.mmo_margin * match[i][3], 0.05) : largest;
+    p.mmo_thresholds[i] = {g[0], g[1], g[2], g[3]};
+    gammas.push_back({match[i][0], match[i][1], match[i][2], match[i][3]});
+  }
+  measured["fault_runs"] = fault_runs;
+  measured["max_matching_mmo_error_cm"] = gammas;
+
+  nlohmann::json cal = nlohmann::json::object();
+  cal["settings"] = s.ToJson();
+  cal["measured"] = measured;
+  // The rule names the header calibration had when models/fdi.json was written (it is now
+  // validation/fdi_calibration.h): the committed file is this function's fixed point, byte for
+  // byte, so the text changes with the next recalibration of the default FDI, not before.
+  cal["rule"] =
+      "anfis calibrate (plant/fdi_calibration.h): gains by pole placement at the design set "
+      "point; detection threshold = detection_margin x fault-free maximum; sensor thresholds = "
+      "sensor_margin^2 x fault-free maxima; Gamma = mmo_margin x the largest error of the "
+      "matching model within mmo_window_s of F_ACT";
+  config.calibration = cal;
+  FdiCalibrationSummary out;
+  out.config = config;
+  out.figures = measured;
+  return out;
+}
+
+}  // namespace anfis::validation

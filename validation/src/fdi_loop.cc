@@ -1,0 +1,254 @@
+#include "anfis/validation/fdi_loop.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "anfis/core/util/error.h"
+#include "anfis/plant/three_tank_model.h"
+
+namespace anfis::validation {
+
+namespace {
+
+using runtime::ActuatorFault;
+
+const char* const kModelLetters[4] = {"A", "B", "C", "U"};
+
+std::vector<std::string> MakeColumns() {
+  std::vector<std::string> c = {
+      "t_s",        "u1_pct",     "u2_pct",     "h1_cm",      "h2_cm",      "h3_cm",      "r_h3_cm",
+      "h1_true_cm", "h2_true_cm", "h3_true_cm", "u1_cmd_pct", "u1_loop_ma", "cv1_pos_pct"};
+  for (const char* x : {"x12", "x13", "x21", "x23", "x31", "x32"})
+    c.push_back(std::string(x) + "_cm");
+  for (int i = 1; i <= 3; ++i) {
+    for (int m = 1; m <= 3; ++m) c.push_back("eta_" + std::to_string(m) + std::to_string(i));
+  }
+  c.push_back("eta_a");
+  c.push_back("detection");
+  c.push_back("f_act");
+  for (int i = 1; i <= 3; ++i) {
+    for (const char* l : kModelLetters) c.push_back("mmo" + std::to_string(i) + "_x_" + l);
+  }
+  for (int i = 1; i <= 3; ++i) {
+    for (const char* l : kModelLetters) c.push_back("mmo" + std::to_string(i) + "_f_" + l);
+  }
+  for (const char* x : {"loop_lost", "candidate", "alarm", "failed_sensor", "reconfigured",
+                        "cv1_fault", "spill_cm3"}) {
+    c.push_back(x);
+  }
+  return c;
+}
+
+}  // namespace
+
+const std::vector<std::string>& FdiTraceColumns() {
+  static const std::vector<std::string> columns = MakeColumns();
+  return columns;
+}
+
+const char* ActuatorFaultName(ActuatorFault fault) {
+  switch (fault) {
+    case ActuatorFault::kNone:
+      return "none";
+    case ActuatorFault::kStuckAtMinimum:
+      return "stuck_at_minimum";
+    case ActuatorFault::kStuckAtMaximum:
+      return "stuck_at_maximum";
+    case ActuatorFault::kStuckAtLastPosition:
+      return "stuck_at_last_position";
+    case ActuatorFault::kControllerFailure:
+      return "controller_failure";
+  }
+  return "unknown";
+}
+
+ActuatorFault ExpectedAlarm(plant::ValveFault fault) {
+  switch (fault) {
+    case plant::ValveFault::kNone:
+      return ActuatorFault::kNone;
+    case plant::ValveFault::kStuckAtMinimum:
+      return ActuatorFault::kStuckAtMinimum;
+    case plant::ValveFault::kStuckAtMaximum:
+      return ActuatorFault::kStuckAtMaximum;
+    case plant::ValveFault::kStuckAtLastPosition:
+      return ActuatorFault::kStuckAtLastPosition;
+    case plant::ValveFault::kControllerFailure:
+      return ActuatorFault::kControllerFailure;
+  }
+  return ActuatorFault::kNone;
+}
+
+bool FdiRunOptions::IsValid(std::string* error) const {
+  if (!(std::isfinite(iae_window_s) && iae_window_s > 0)) {
+    *error = "iae_window_s must be > 0";
+    return false;
+  }
+  if (!(std::isfinite(settle_tolerance_cm) && settle_tolerance_cm > 0)) {
+    *error = "settle_tolerance_cm must be > 0";
+    return false;
+  }
+  return true;
+}
+
+FdiRunSummary RunFdiScenario(const plant::Scenario& s, LoopFdi* fdi, const FdiRunOptions& options,
+                             Log* trace) {
+  std::string why;
+  if (!s.IsValid(&why)) throw Error("scenario " + s.name, why);
+  if (!options.IsValid(&why)) throw Error("FDI run options", why);
+  if (s.control.mode != plant::ControlMode::kClosedLoop) {
+    throw Error("scenario " + s.name, "the FDI validation needs a closed-loop scenario");
+  }
+  const double ts = s.sim.sample_time_s;
+  const plant::PlantParameters& p = s.plant;
+
+  FdiRunSummary sum;
+  sum.name = s.name;
+  for (const plant::ScenarioEvent& e : s.events) {
+    if (e.type == plant::EventType::kValveFault && e.valve_fault != plant::ValveFault::kNone &&
+        sum.fault_at_s < 0) {
+      sum.fault = e.valve_fault;
+      sum.fault_at_s = e.t_s;
+    }
+    if (e.type == plant::EventType::kSensorFault && e.sensor_fault != plant::SensorFault::kNone) {
+      sum.sensor_fault_injected = true;
+    }
+  }
+  sum.iae_from_s = sum.fault_at_s >= 0 ? sum.fault_at_s : 0.0;
+  sum.iae_to_s = std::min(s.duration_s, sum.iae_from_s + options.iae_window_s);
+
+  const double u2_held = fdi->u2_held_pct();
+  plant::OperatingPoint start;
+  if (s.initial.steady_state) {
+    start = plant::SolveOperatingPointForH3(p, s.control.set_points[0].h3_cm, u2_held);
+  } else {
+    start.h = s.initial.levels_cm;
+    start.u1_pct = s.initial.u1_pct;
+    start.u2_pct = u2_held;
+  }
+  plant::Simulator sim(p, s.sim, start.h, start.u1_pct, start.u2_pct);
+  plant::Levels y = sim.Measure();
+  if (!fdi->Init(y.data(), start.u1_pct, start.u2_pct)) {
+    throw Error("scenario " + s.name, "the FDI refused to start (invalid tables or parameters)");
+  }
+
+  if (trace != nullptr) {
+    trace->columns = options.keep_trace ? FdiTraceColumns() : std::vector<std::string>{};
+    trace->values.assign(trace->columns.size(), {});
+  }
+  const long long n = static_cast<long long>(std::llround(s.duration_s / ts));
+  double u1_seen = start.u1_pct, u2_prev = start.u2_pct,
+         loop_ma = sim.U1LoopCurrentMa(start.u1_pct);
+  bool isolated = false;
+  double last_outside_s = -1;  // last sample with |h3 - r| > tolerance
+  std::size_t next_event = 0;
+  bool alarm_seen = false, sensor_alarm_seen = false, f_act_before = false;
+  for (long long k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) * ts;
+    const double r = plant::SetPointAt(s.control, t);
+    while (next_event < s.events.size() && plant::Reached(t, s.events[next_event].t_s, ts)) {
+      plant::ApplyPlantEvent(s.events[next_event++],
+                             &sim);  // "reconfigure" events: the FDI decides
+    }
+    runtime::FdiInput<double> in{};
+    for (int i = 0; i < 3; ++i) in.h_cm[i] = y[static_cast<std::size_t>(i)];
+    in.u1_seen_pct = u1_seen;
+    in.u2_seen_pct = u2_prev;
+    in.u1_loop_ma = loop_ma;
+    in.h3_ref_cm = r;
+    const runtime::FdiOutput<double> out = fdi->Step(in);
+
+    const bool fault_active = sum.fault_at_s >= 0 && plant::Reached(t, sum.fault_at_s, ts);
+    if (!fault_active && t >= options.ignore_first_s) {
+      sum.max_detection_fault_free = std::max(sum.max_detection_fault_free, out.detection);
+      if (out.f_act && !f_act_before) ++sum.f_act_rises_fault_free;
+    }
+    f_act_before = out.f_act;
+    if (out.f_act && sum.detection_s < 0) {
+      sum.detection_s = t;
+      if (!fault_active) sum.false_detection_s = t;
+    }
+    if (out.candidate != ActuatorFault::kNone && sum.candidate_s < 0) sum.candidate_s = t;
+    if (out.alarm != ActuatorFault::kNone && !alarm_seen) {
+      alarm_seen = true;
+      sum.alarm_s = t;
+      sum.alarm = out.alarm;
+      sum.alarm_correct = fault_active && out.alarm == ExpectedAlarm(sum.fault);
+      if (!sum.alarm_correct) ++sum.false_alarms;
+    }
+    if (out.failed_sensor >= 0 && !sensor_alarm_seen) {
+      sensor_alarm_seen = true;
+      sum.sensor_alarm = out.failed_sensor;
+      sum.sensor_alarm_s = t;
+      if (!sum.sensor_fault_injected) ++sum.false_alarms;
+    }
+    if (out.reconfigured && sum.reconfigured_s < 0) sum.reconfigured_s = t;
+    if (out.isolate_cv1 != isolated) {
+      isolated = out.isolate_cv1;
+      sim.SetInterlock(isolated);
+    }
+
+    const plant::Levels& h = sim.levels();
+    if (k < n && t >= sum.iae_from_s - 1e-9 * ts && t < sum.iae_to_s - 1e-9 * ts) {
+      sum.iae_h3_cm_s += ts * std::fabs(r - h[2]);
+    }
+    if (std::fabs(h[2] - r) > options.settle_tolerance_cm) last_outside_s = t;
+    for (int i = 0; i < 3; ++i) {
+      sum.peak_levels_cm[static_cast<std::size_t>(i)] =
+          std::max(sum.peak_levels_cm[static_cast<std::size_t>(i)], h[static_cast<std::size_t>(i)]);
+    }
+    if (trace != nullptr && options.keep_trace) {
+      std::vector<double> row = {t,
+                                 u1_seen,
+                                 u2_prev,
+                                 y[0],
+                                 y[1],
+                                 y[2],
+                                 r,
+                                 h[0],
+                                 h[1],
+                                 h[2],
+                                 out.u1_cmd_pct,
+                                 loop_ma,
+                                 sim.cv1_position_pct()};
+      for (double x : out.x_hat) row.push_back(x);
+      for (const auto& d : out.sensor) {
+        for (double e : d.eta) row.push_back(e);
+      }
+      row.push_back(out.eta_a);
+      row.push_back(out.detection);
+      row.push_back(out.f_act ? 1 : 0);
+      for (const auto& m : out.mmo_estimate) {
+        for (double x : m) row.push_back(x);
+      }
+      for (const auto& m : out.mmo) {
+        for (double f : m.f) row.push_back(f);
+      }
+      row.push_back(out.loop_lost ? 1 : 0);
+      row.push_back(static_cast<double>(out.candidate));
+      row.push_back(static_cast<double>(out.alarm));
+      row.push_back(out.failed_sensor);
+      row.push_back(out.reconfigured ? 1 : 0);
+      row.push_back(static_cast<double>(plant::ValveFaultCode(sim.cv1_fault())));
+      row.push_back(sim.ledger().spill_cm3);
+      for (std::size_t c = 0; c < row.size(); ++c) trace->values[c].push_back(row[c]);
+    }
+    if (k == n) break;
+    const plant::Sample sample = sim.Step(out.u1_cmd_pct, out.u2_cmd_pct);
+    y = sample.y;
+    u1_seen = sample.u1_seen_pct;
+    u2_prev = sample.u2_cmd_pct;
+    loop_ma = sample.u1_loop_ma;
+    ++sum.samples;
+  }
+  const double end_s = static_cast<double>(n) * ts;
+  if (last_outside_s < 0) {
+    sum.settled_s = 0;
+  } else if (last_outside_s < end_s - 1e-9 * ts) {
+    sum.settled_s = last_outside_s + ts;
+  }  // else: outside the tolerance at the end, never settled (-1)
+  sum.overflowed = sim.ledger().spill_cm3 > 0;
+  sum.total_spill_cm3 = sim.ledger().spill_cm3;
+  return sum;
+}
+
+}  // namespace anfis::validation
