@@ -1,8 +1,11 @@
 include(GoogleTest)
+add_subdirectory(support)
 add_subdirectory(runtime)
 add_subdirectory(core)
 add_subdirectory(plant)
 add_subdirectory(trainer)
+add_subdirectory(report)
+add_subdirectory(validation)
 add_subdirectory(cli)
 add_subdirectory(interop)
 # The closed-loop FDI validation spec of the default models (docs/fdi.md): every fault identified,
@@ -12,3 +15,9 @@ add_test(NAME fdi_closed_loop_validation
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_subdirectory(codegen)
 add_subdirectory(firmware)
+# The module layering of docs/architecture.md, and a planted violation that the check must catch.
+add_test(NAME layering COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_catches_a_violation
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layering_probe
+                 -P ${PROJECT_SOURCE_DIR}/tests/layering_probe.cmake)
