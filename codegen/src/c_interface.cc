@@ -14,7 +14,8 @@ namespace anfis::codegen {
 namespace {
 
 // Observers an FdiSystem holds: the six dedicated ones, three twins and 3 x 4 MMO copies.
-constexpr std::size_t kObservers = runtime::kNumObserverSlots + 3 + 3 * runtime::kNumMmoModels;
+constexpr std::size_t kObservers =
+    runtime::kNumObserverSlots + 3 + 3 * static_cast<std::size_t>(runtime::kMmoNumModels);
 // Everything of an FdiSystem but the observers and the ring (parameters, detectors, confirmation,
 // controllers, counters, flags): measured 896 B for double, 552 B for float on x86-64 (sizeof(Fdi)
 // minus the observers and the ring), bounded generously.

@@ -18,8 +18,12 @@
 // a fault and never clears a latched one.
 //
 // Counters are of the unsigned type Counter (default std::uint32_t: 136 years at 1 Hz) and
-// saturate instead of wrapping. persistence is clamped to [1, max] and hold_off to max - 1 of
-// Counter, so that a saturated counter still satisfies them. Objects own only their few scalars;
+// saturate instead of wrapping. The configs' IsValid() apply the rules of the field list
+// (fdi_fields.h, the same ones as the loader and FdiSystem::Init): persistence >= 1, hold_off <=
+// 2^32 - 2, required_mmos 1 ... 3; a configuration outside them is refused there, not clamped. A
+// block constructed from an unchecked config, or with a Counter narrower than 32 bits, still
+// limits persistence to [1, max] and hold_off to max - 1 of Counter, so that a saturated counter
+// satisfies them. Objects own only their few scalars;
 // no heap, no exceptions. Instantiated for float and double.
 #pragma once
 
@@ -28,6 +32,7 @@
 #include <type_traits>
 
 #include "anfis/runtime/fdi_decision.h"
+#include "anfis/runtime/fdi_fields.h"
 #include "anfis/runtime/scalar_math.h"
 
 namespace anfis::runtime {
@@ -94,7 +99,9 @@ struct ActuatorDetectorConfig {
   std::uint32_t hold_off = 0;     // samples after start/Reset() that never count
 
   bool IsValid() const {
-    return IsFinite(eta_a_threshold) && eta_a_threshold >= T(0) && persistence >= 1;
+    return FdiRealValid(FdiParam::kEtaAThreshold, eta_a_threshold) &&
+           FdiCountValid(FdiParam::kActuatorPersistence, persistence) &&
+           FdiCountValid(FdiParam::kActuatorHoldOff, hold_off);
   }
 };
 
@@ -153,10 +160,11 @@ struct SensorAlarmConfig {
   bool IsValid() const {
     for (const auto& row : threshold) {
       for (T v : row) {
-        if (!IsFinite(v) || v < T(0)) return false;
+        if (!FdiRealValid(FdiParam::kSensorThreshold, v)) return false;
       }
     }
-    return persistence >= 1;
+    return FdiCountValid(FdiParam::kSensorPersistence, persistence) &&
+           FdiCountValid(FdiParam::kSensorHoldOff, hold_off);
   }
 };
 
@@ -217,7 +225,10 @@ struct LiveZeroConfig {
   T live_zero_ma = T(3.6);        // mA; NAMUR NE 43 failure limit of a 4-20 mA loop
   std::uint32_t persistence = 1;  // consecutive samples to change state, either way
 
-  bool IsValid() const { return IsFinite(live_zero_ma) && persistence >= 1; }
+  bool IsValid() const {
+    return FdiRealValid(FdiParam::kLiveZeroThreshold, live_zero_ma) &&
+           FdiCountValid(FdiParam::kLiveZeroPersistence, persistence);
+  }
 };
 
 // Not latched: the loop state is a measurement, debounced both ways by `persistence`, so a
@@ -268,7 +279,11 @@ struct ConfirmationConfig {
   // u1).
   std::uint32_t required_mmos = 3;
 
-  bool IsValid() const { return persistence >= 1 && required_mmos >= 1 && required_mmos <= 3; }
+  bool IsValid() const {
+    return FdiCountValid(FdiParam::kConfirmationPersistence, persistence) &&
+           FdiCountValid(FdiParam::kConfirmationHoldOff, hold_off) &&
+           FdiCountValid(FdiParam::kRequiredMmos, required_mmos);
+  }
 };
 
 template <typename T, typename Counter = std::uint32_t>

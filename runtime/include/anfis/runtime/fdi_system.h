@@ -57,8 +57,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "anfis/runtime/dedicated_observer.h"
+#include "anfis/runtime/fdi_fields.h"
 #include "anfis/runtime/fdi_logic.h"
 #include "anfis/runtime/scalar_math.h"
 #include "anfis/runtime/state_feedback.h"
@@ -79,10 +81,6 @@ constexpr int ObserverSlotSensor(std::size_t slot) {
          : slot == kX31 ? 0
                         : 1;
 }
-
-// The four models of one MMO, eq. (20).
-enum MmoModel : std::uint8_t { kMmoA = 0, kMmoB = 1, kMmoC = 2, kMmoU = 3 };
-constexpr std::size_t kNumMmoModels = 4;
 
 // What F_ACT looks at.
 enum class DetectionFunction : std::uint8_t {
@@ -118,6 +116,108 @@ struct FdiParameters {
   bool sensor_reconfiguration;         // feedback takes the estimate of a failed sensor
 };
 
+// The members of FdiParameters by the field list (fdi_fields.h): element (i, j) of field `id` as a
+// double (a count, flag, enum or slot converts exactly), and its assignment from one.
+template <typename T>
+double FdiParamValue(const FdiParameters<T>& p, FdiParam id, std::size_t i = 0, std::size_t j = 0) {
+  switch (id) {
+#define ANFIS_FDI_X(id, path, member, ...) \
+  case FdiParam::id:                       \
+    return static_cast<double>(p.member);
+    ANFIS_FDI_PARAMETER_FIELDS(ANFIS_FDI_X)
+#undef ANFIS_FDI_X
+    case FdiParam::kNone:
+      break;
+  }
+  return 0.0;
+}
+
+namespace fdi_internal {
+
+template <typename M>
+void AssignFromDouble(M* m, double v) {
+  if constexpr (std::is_enum<M>::value) {
+    *m = static_cast<M>(static_cast<int>(v));
+  } else if constexpr (std::is_same<M, bool>::value) {
+    *m = v != 0.0;
+  } else {
+    *m = static_cast<M>(v);
+  }
+}
+
+template <typename M>
+FdiParamProblem ValueProblem(M v, double lo, double hi, bool lo_open) {
+  if constexpr (std::is_floating_point<M>::value) {
+    if (!IsFinite(v)) return FdiParamProblem::kNotFinite;
+  }
+  const double d = static_cast<double>(v);
+  if (lo_open ? !(d > lo) : !(d >= lo)) return FdiParamProblem::kBelowMin;
+  if (!(d <= hi)) return FdiParamProblem::kAboveMax;
+  return FdiParamProblem::kOk;
+}
+
+constexpr FdiParamCheck Refused(FdiParam id, std::size_t i, std::size_t j, FdiParamProblem why,
+                                std::size_t other = 0) {
+  FdiParamCheck c;
+  c.field = id;
+  c.i = static_cast<std::uint8_t>(i);
+  c.j = static_cast<std::uint8_t>(j);
+  c.problem = why;
+  c.other = static_cast<std::uint8_t>(other);
+  return c;
+}
+
+}  // namespace fdi_internal
+
+template <typename T>
+void SetFdiParamValue(FdiParameters<T>* p, FdiParam id, std::size_t i, std::size_t j, double v) {
+  switch (id) {
+#define ANFIS_FDI_X(id, path, member, ...)           \
+  case FdiParam::id:                                 \
+    fdi_internal::AssignFromDouble(&p->member, v);   \
+    return;
+    ANFIS_FDI_PARAMETER_FIELDS(ANFIS_FDI_X)
+#undef ANFIS_FDI_X
+    case FdiParam::kNone:
+      break;
+  }
+}
+
+// The one validation of the parameters (the loader, FdiSystem::Init and the tests use it): every
+// element of every field in its range (fdi_fields.h), the MMO slots distinct, u_max above u_min,
+// and the rewind within max_rewind (the FdiSystem's MaxRewind). Returns the first refused element,
+// in the order of the list; ok() when there is none.
+template <typename T>
+FdiParamCheck CheckFdiParameters(const FdiParameters<T>& p,
+                                 std::size_t max_rewind = kFdiMaxRewindSamples) {
+  using fdi_internal::Refused;
+#define ANFIS_FDI_X(id, path, member, d0, d1, kind, lo, hi, flags, def, above, comment)           \
+  for (std::size_t i = 0; i < (d0); ++i) {                                                         \
+    for (std::size_t j = 0; j < (d1); ++j) {                                                       \
+      const FdiParamProblem why = fdi_internal::ValueProblem(p.member, double(lo), double(hi),     \
+                                                             ((flags) & kFdiLoOpen) != 0);         \
+      if (why != FdiParamProblem::kOk) return Refused(FdiParam::id, i, j, why);                    \
+      if (FdiFieldKind::kind == FdiFieldKind::kSlot) {                                             \
+        for (std::size_t k = 0; k < i; ++k) {                                                      \
+          if (FdiParamValue(p, FdiParam::id, k, j) == static_cast<double>(p.member)) {             \
+            return Refused(FdiParam::id, i, j, FdiParamProblem::kRepeated, k);                     \
+          }                                                                                        \
+        }                                                                                          \
+      }                                                                                            \
+      if (FdiParam::above != FdiParam::kNone &&                                                    \
+          !(static_cast<double>(p.member) > FdiParamValue(p, FdiParam::above, i, j))) {            \
+        return Refused(FdiParam::id, i, j, FdiParamProblem::kNotAbove);                            \
+      }                                                                                            \
+    }                                                                                              \
+  }
+  ANFIS_FDI_PARAMETER_FIELDS(ANFIS_FDI_X)
+#undef ANFIS_FDI_X
+  if (p.mmo_rewind_samples > max_rewind) {
+    return Refused(FdiParam::kRewind, 0, 0, FdiParamProblem::kAboveMax);
+  }
+  return FdiParamCheck{};
+}
+
 // What generated code instantiates: the six observer tables (slot order) and the parameters.
 template <typename T>
 struct FdiTables {
@@ -144,7 +244,7 @@ struct FdiOutput {
   T detection;                  // what F_ACT compares: eta_A or eta_11 (DetectionFunction)
   bool f_act;
   bool mmo_active;                   // the MMO copies run (F_ACT has been set)
-  T mmo_estimate[3][kNumMmoModels];  // x_A, x_B, x_C, x_U per MMO (0 while inactive)
+  T mmo_estimate[3][kMmoNumModels];  // x_A, x_B, x_C, x_U per MMO (0 while inactive)
   MmoDecision<T> mmo[3];             // eqs. (20)-(22)
   bool loop_lost;
   ActuatorFault candidate;  // this sample's agreed fault, eq. (23) before persistence
@@ -156,42 +256,38 @@ struct FdiOutput {
   T u2_cmd_pct;
 };
 
+// Element (i, j) of output field `id` (fdi_fields.h) as a double: a flag 0 or 1, a code its value.
+template <typename T>
+double FdiOutValue(const FdiOutput<T>& o, FdiOut id, std::size_t i = 0, std::size_t j = 0) {
+  switch (id) {
+#define ANFIS_FDI_X(id, member, ...) \
+  case FdiOut::id:                   \
+    return static_cast<double>(o.member);
+    ANFIS_FDI_OUTPUT_FIELDS(ANFIS_FDI_X)
+#undef ANFIS_FDI_X
+    case FdiOut::kNone:
+      break;
+  }
+  return 0.0;
+}
+
 // The same output in another scalar type (host tools compare float firmware with the double
 // interpreter).
 template <typename To, typename From>
 FdiOutput<To> ConvertFdiOutput(const FdiOutput<From>& o) {
   FdiOutput<To> r{};
-  for (std::size_t s = 0; s < kNumObserverSlots; ++s) {
-    r.x_hat[s] = static_cast<To>(o.x_hat[s]);
-    r.observer_status[s] = o.observer_status[s];
+#define ANFIS_FDI_X(id, member, d0, d1, kind, ...)                   \
+  for (std::size_t i = 0; i < (d0); ++i) {                           \
+    for (std::size_t j = 0; j < (d1); ++j) {                         \
+      if constexpr (FdiOutKind::kind == FdiOutKind::kReal) {         \
+        r.member = static_cast<To>(o.member);                        \
+      } else {                                                       \
+        r.member = o.member;                                         \
+      }                                                              \
+    }                                                                \
   }
-  for (int i = 0; i < 3; ++i) {
-    for (int m = 0; m < 3; ++m) {
-      r.sensor[i].f[m] = static_cast<To>(o.sensor[i].f[m]);
-      r.sensor[i].eta[m] = static_cast<To>(o.sensor[i].eta[m]);
-      r.x_feedback_cm[m] = static_cast<To>(o.x_feedback_cm[m]);
-    }
-    for (std::size_t m = 0; m < kNumMmoModels; ++m) {
-      r.mmo_estimate[i][m] = static_cast<To>(o.mmo_estimate[i][m]);
-      r.mmo[i].f[m] = static_cast<To>(o.mmo[i].f[m]);
-      r.mmo[i].b[m] = o.mmo[i].b[m];
-      r.mmo[i].eta[m] = o.mmo[i].eta[m];
-      r.mmo[i].identified[m] = o.mmo[i].identified[m];
-    }
-    r.mmo[i].valid = o.mmo[i].valid;
-  }
-  r.failed_sensor = o.failed_sensor;
-  r.eta_a = static_cast<To>(o.eta_a);
-  r.detection = static_cast<To>(o.detection);
-  r.f_act = o.f_act;
-  r.mmo_active = o.mmo_active;
-  r.loop_lost = o.loop_lost;
-  r.candidate = o.candidate;
-  r.alarm = o.alarm;
-  r.reconfigured = o.reconfigured;
-  r.isolate_cv1 = o.isolate_cv1;
-  r.u1_cmd_pct = static_cast<To>(o.u1_cmd_pct);
-  r.u2_cmd_pct = static_cast<To>(o.u2_cmd_pct);
+  ANFIS_FDI_OUTPUT_FIELDS(ANFIS_FDI_X)
+#undef ANFIS_FDI_X
   return r;
 }
 
@@ -275,7 +371,7 @@ class FdiSystem {
     for (auto& o : observers_) PatchInputs(&o, u1_seen, u2_seen);
     if (mmo_active_) {
       for (int i = 0; i < 3; ++i) {
-        for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+        for (int m = 0; m < kMmoNumModels; ++m) {
           PatchInputs(&mmo_[i][m], MmoInput(i, m, u1_seen), u2_seen);
         }
       }
@@ -335,18 +431,18 @@ class FdiSystem {
     out.mmo_active = mmo_active_;
     if (mmo_active_) {
       for (int i = 0; i < 3; ++i) {
-        for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+        for (int m = 0; m < kMmoNumModels; ++m) {
           out.mmo_estimate[i][m] = mmo_[i][m].estimate();
         }
         const T* e = out.mmo_estimate[i];
         const int state = ObserverSlotState(params_.mmo_observer[i]);
         // With offset correction x - x_X - offset is compared, i.e. x with x_X + offset.
         const T off = params_.mmo_offset_correction ? mmo_offset_[i] : T(0);
-        out.mmo[i] = ComputeMmoDecision(in.h_cm[state], e[kMmoA] + off, e[kMmoB] + off,
-                                        e[kMmoC] + off, e[kMmoU] + off, params_.mmo_thresholds[i],
+        out.mmo[i] = ComputeMmoDecision(in.h_cm[state], e[kMmoModelA] + off, e[kMmoModelB] + off,
+                                        e[kMmoModelC] + off, e[kMmoModelU] + off, params_.mmo_thresholds[i],
                                         params_.fu_mode, params_.exclusive);
         if (params_.mmo_elimination) {
-          for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+          for (int m = 0; m < kMmoNumModels; ++m) {
             if (out.mmo[i].b[m]) mmo_rejected_[i][m] = true;
             if (mmo_rejected_[i][m]) out.mmo[i].identified[m] = false;
           }
@@ -359,7 +455,7 @@ class FdiSystem {
         if (!(move >= params_.c_min_move_pct || -move >= params_.c_min_move_pct) ||
             !(control_error >= params_.c_min_control_error_cm ||
               -control_error >= params_.c_min_control_error_cm)) {
-          out.mmo[i].identified[kMmoC] = false;
+          out.mmo[i].identified[kMmoModelC] = false;
         }
       }
     }
@@ -421,35 +517,9 @@ class FdiSystem {
     return true;
   }
 
-  bool ParametersValid(const FdiParameters<T>& p) const {
-    for (int i = 0; i < 3; ++i) {
-      if (p.mmo_observer[i] >= kNumObserverSlots) return false;
-      for (int j = 0; j < i; ++j) {
-        if (p.mmo_observer[j] == p.mmo_observer[i]) return false;
-      }
-      const MmoThresholds<T>& g = p.mmo_thresholds[i];
-      if (!(g.gamma_a > T(0)) || !(g.gamma_b > T(0)) || !(g.gamma_c > T(0)) ||
-          !(g.gamma_u > T(0)) || !IsFinite(g.gamma_a) || !IsFinite(g.gamma_b) ||
-          !IsFinite(g.gamma_c) || !IsFinite(g.gamma_u)) {
-        return false;
-      }
-    }
-    if (!IsFinite(p.actuator.eta_a_threshold) || !(p.actuator.eta_a_threshold > T(0))) return false;
-    for (const auto& row : p.sensor_alarms.threshold) {
-      for (T v : row) {
-        if (!IsFinite(v) || !(v > T(0))) return false;
-      }
-    }
-    if (p.mmo_rewind_samples > MaxRewind) return false;
-    if (!p.u1_control.IsValid() || !p.u2_control.IsValid()) return false;
-    if (!IsFinite(p.u2_held_pct)) return false;
-    if (!IsFinite(p.c_min_move_pct) || !IsFinite(p.c_min_control_error_cm) ||
-        !IsFinite(p.onset_fraction) || !IsFinite(p.mmo_separation_cm) ||
-        p.mmo_separation_cm < T(0)) {
-      return false;
-    }
-    if (p.live_zero_enabled && !IsFinite(p.live_zero.live_zero_ma)) return false;
-    return true;
+  // The one validation of the field list (CheckFdiParameters), with this object's MaxRewind.
+  static bool ParametersValid(const FdiParameters<T>& p) {
+    return CheckFdiParameters(p, MaxRewind).ok();
   }
 
   // Identifies model A or B of MMO i when it explains the measurement (f_X <= Gamma_X, not
@@ -473,13 +543,13 @@ class FdiSystem {
   }
 
   // u1 of MMO model m: A 0 %, B 100 %, C frozen, U the actual signal.
-  T MmoInput(int i, std::size_t m, T u1_actual) const {
+  T MmoInput(int i, int m, T u1_actual) const {
     switch (m) {
-      case kMmoA:
+      case kMmoModelA:
         return T(0);
-      case kMmoB:
+      case kMmoModelB:
         return T(100);
-      case kMmoC:
+      case kMmoModelC:
         return frozen_u1_[i];
       default:
         return u1_actual;
@@ -540,7 +610,7 @@ class FdiSystem {
         frozen_u1_[i] = sample[static_cast<std::size_t>(ObserverSignal::kU1)];
         onset_ref_cm_ = ring_ref_[ring_head_];
         mmo_offset_[i] = h_cm[ObserverSlotState(params_.mmo_observer[i])] - o.estimate();
-        for (std::size_t m = 0; m < kNumMmoModels; ++m) mmo_[i][m] = o;
+        for (int m = 0; m < kMmoNumModels; ++m) mmo_[i][m] = o;
         continue;
       }
       // Replay from the estimated onset: back to the last quiet sample (of the loop current when
@@ -557,7 +627,7 @@ class FdiSystem {
       frozen_u1_[i] = start[static_cast<std::size_t>(ObserverSignal::kU1)];
       onset_ref_cm_ = ring_ref_[(ring_head_ + kRing - back0) % kRing];
       mmo_offset_[i] = start[ObserverSlotState(params_.mmo_observer[i])] - start_state.estimate();
-      for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+      for (int m = 0; m < kMmoNumModels; ++m) {
         mmo_[i][m] = start_state;
         PatchInputs(&mmo_[i][m], MmoInput(i, m, frozen_u1_[i]),
                     RingAt(back0)[static_cast<std::size_t>(ObserverSignal::kU2)]);
@@ -576,7 +646,7 @@ class FdiSystem {
   void StepMmo(const T sample[kNumObserverSignals]) {
     T estimate;
     for (int i = 0; i < 3; ++i) {
-      for (std::size_t m = 0; m < kNumMmoModels; ++m) {
+      for (int m = 0; m < kMmoNumModels; ++m) {
         T s[kNumObserverSignals];
         for (std::size_t j = 0; j < kNumObserverSignals; ++j) s[j] = sample[j];
         const std::size_t u1 = static_cast<std::size_t>(ObserverSignal::kU1);
@@ -595,10 +665,10 @@ class FdiSystem {
   std::uint32_t samples_ = 0;
   Observer observers_[kNumObserverSlots];
   Observer twins_[3];
-  Observer mmo_[3][kNumMmoModels];
+  Observer mmo_[3][kMmoNumModels];
   T frozen_u1_[3] = {T(0), T(0), T(0)};
   T mmo_offset_[3] = {T(0), T(0), T(0)};      // x - x_hat at the replay start, cm
-  bool mmo_rejected_[3][kNumMmoModels] = {};  // the model's error exceeded its threshold
+  bool mmo_rejected_[3][kMmoNumModels] = {};  // the model's error exceeded its threshold
   std::uint32_t f_act_samples_ = 0;           // samples with F_ACT on and no alarm, saturating
   std::uint32_t since_low_ = 0;               // samples since the detection function was quiet
   std::uint32_t since_loop_ok_ = 0;           // samples since the u1 loop current was alive
