@@ -1,6 +1,11 @@
 #include "anfis/core/fdi_config.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <iterator>
+#include <sstream>
+#include <vector>
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
@@ -12,95 +17,185 @@ namespace {
 
 using nlohmann::ordered_json;
 
+using runtime::FdiFieldKind;
+using runtime::FdiParam;
+using runtime::FdiParamField;
+using runtime::kFdiParamFields;
+
 constexpr long long kMaxCount = 0xffffffffLL;  // persistence and hold-off counters are 32-bit
 
-std::uint32_t Count(const JsonCursor& c) {
-  return static_cast<std::uint32_t>(c.IntegerInRange(0, kMaxCount));
+// Keys of the root that are not FDI parameters (runtime::FdiParameters) but the host's.
+const char* const kHostKeys[] = {"schema", "description", "sample_time_s", "band_cm",
+                                 "calibration"};
+
+std::string FormatNumber(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
 }
 
-runtime::StateFeedbackConfig<double> ReadController(const JsonCursor& c, double sample_time_s) {
-  c.RequireObject();
-  c.RejectUnknownKeys({"k", "k_i", "u_min_pct", "u_max_pct", "tracking_time_s"});
-  runtime::StateFeedbackConfig<double> out{};
-  const std::vector<double> k = c["k"].NumberArray(3);
-  for (int i = 0; i < 3; ++i) out.gains.k[i] = k[static_cast<size_t>(i)];
-  out.gains.k_i = c["k_i"].Number();
-  out.sample_time_s = sample_time_s;
-  out.u_min_pct = c.Has("u_min_pct") ? c["u_min_pct"].NumberInRange(0, 100) : 0.0;
-  out.u_max_pct = c.Has("u_max_pct") ? c["u_max_pct"].NumberInRange(0, 100) : 100.0;
-  if (!(out.u_min_pct < out.u_max_pct)) {
-    c["u_max_pct"].Fail("must be > u_min_pct (" + std::to_string(out.u_min_pct) + ")");
+// The parts of a field's JSON pointer ("/mmo/thresholds_cm/#/a" -> mmo, thresholds_cm, #, a).
+std::vector<std::string> PathTokens(const char* path) {
+  std::vector<std::string> out;
+  std::string part;
+  for (const char* c = path + 1;; ++c) {
+    if (*c == '/' || *c == '\0') {
+      out.push_back(part);
+      part.clear();
+      if (*c == '\0') break;
+    } else {
+      part += *c;
+    }
   }
-  out.tracking_time_s = c.Has("tracking_time_s") ? c["tracking_time_s"].NonNegativeNumber() : 0.0;
   return out;
 }
 
-ordered_json ControllerJson(const runtime::StateFeedbackConfig<double>& c) {
-  ordered_json j;
-  j["k"] = {c.gains.k[0], c.gains.k[1], c.gains.k[2]};
-  j["k_i"] = c.gains.k_i;
-  j["u_min_pct"] = c.u_min_pct;
-  j["u_max_pct"] = c.u_max_pct;
-  j["tracking_time_s"] = c.tracking_time_s;
-  return j;
+// The prefix of a pointer template up to (not including) token n, e.g. "/mmo/thresholds_cm".
+std::string Prefix(const std::vector<std::string>& tokens, std::size_t n) {
+  std::string s;
+  for (std::size_t k = 0; k < n; ++k) s += "/" + tokens[k];
+  return s;
 }
 
-void ReadSensorAlarms(const JsonCursor& c, runtime::SensorAlarmConfig<double>* out) {
-  c.RequireObject();
-  c.RejectUnknownKeys({"thresholds", "persistence_samples", "hold_off_samples"});
-  const JsonCursor rows = c["thresholds"];
-  if (rows.Size() != 3)
-    rows.Fail("must hold 3 rows (states 1-3), found " + std::to_string(rows.Size()));
-  for (size_t i = 0; i < 3; ++i) {
-    const JsonCursor row = rows[i];
-    if (row.Size() != 3) row.Fail("must hold 3 thresholds (eta_1i, eta_2i, eta_3i)");
-    for (size_t m = 0; m < 3; ++m) out->threshold[i][m] = row[m].PositiveNumber();
-  }
-  out->persistence = Count(c["persistence_samples"]);
-  out->hold_off = Count(c["hold_off_samples"]);
-}
-
-void ReadMmo(const JsonCursor& c, runtime::FdiParameters<double>* p) {
-  c.RequireObject();
-  c.RejectUnknownKeys({"observers", "thresholds_cm", "f_u", "exclusive", "rewind_samples",
-                       "offset_correction", "elimination", "c_min_move_pct",
-                       "c_min_control_error_cm", "separation_cm"});
-  const JsonCursor names = c["observers"];
-  if (names.Size() != 3) names.Fail("must name 3 observers (the MMOs of states 1, 2, 3)");
-  const JsonCursor thresholds = c["thresholds_cm"];
-  if (thresholds.Size() != 3) thresholds.Fail("must hold 3 objects (one per MMO)");
-  for (size_t i = 0; i < 3; ++i) {
-    const std::string name = names[i].String();
-    const int slot = FdiObserverSlot(name);
-    if (slot < 0) names[i].Fail("\"" + name + "\" is not one of x12, x13, x21, x23, x31, x32");
-    for (size_t j = 0; j < i; ++j) {
-      if (p->mmo_observer[j] == slot)
-        names[i].Fail("\"" + name + "\" is already MMO " + std::to_string(j + 1));
+// Keys an object at pointer template `prefix` may hold: the next token of every field under it
+// (in the order of the list), and the host's keys at the root.
+std::vector<std::string> KnownKeys(const std::string& prefix) {
+  std::vector<std::string> keys;
+  if (prefix.empty()) keys.assign(std::begin(kHostKeys), std::end(kHostKeys));
+  for (const FdiParamField& f : kFdiParamFields) {
+    if (f.derived()) continue;
+    const std::vector<std::string> t = PathTokens(f.path);
+    for (std::size_t n = 0; n < t.size(); ++n) {
+      if (Prefix(t, n) != prefix) continue;
+      if (std::find(keys.begin(), keys.end(), t[n]) == keys.end()) keys.push_back(t[n]);
     }
-    p->mmo_observer[i] = static_cast<std::uint8_t>(slot);
-    const JsonCursor t = thresholds[i];
-    t.RequireObject();
-    t.RejectUnknownKeys({"a", "b", "c", "u"});
-    p->mmo_thresholds[i] = {t["a"].PositiveNumber(), t["b"].PositiveNumber(),
-                            t["c"].PositiveNumber(), t["u"].PositiveNumber()};
   }
-  const std::string f_u = c.Has("f_u") ? c["f_u"].Choice({"paper", "residual"}) : "residual";
-  p->fu_mode = f_u == "paper" ? runtime::FuMode::kPaper : runtime::FuMode::kResidual;
-  p->exclusive = c.BoolOr("exclusive", true);
-  p->mmo_offset_correction = c.BoolOr("offset_correction", true);
-  p->mmo_elimination = c.BoolOr("elimination", true);
-  p->c_min_move_pct = c.Has("c_min_move_pct") ? c["c_min_move_pct"].NumberInRange(0, 100) : 0.0;
-  p->c_min_control_error_cm =
-      c.Has("c_min_control_error_cm") ? c["c_min_control_error_cm"].NonNegativeNumber() : 0.0;
-  p->mmo_separation_cm = c.Has("separation_cm") ? c["separation_cm"].NonNegativeNumber() : 0.0;
-  p->mmo_rewind_samples =
-      static_cast<std::uint32_t>(c["rewind_samples"].IntegerInRange(0, kFdiMaxRewindSamples));
+  return keys;
+}
+
+// The object `c` at pointer template `prefix` must hold only the keys of the list.
+void RejectUnknownKeys(const JsonCursor& c, const std::string& prefix) {
+  c.RequireObject();
+  const std::vector<std::string> known = KnownKeys(prefix);
+  for (auto it = c.raw().begin(); it != c.raw().end(); ++it) {
+    if (std::find(known.begin(), known.end(), it.key()) != known.end()) continue;
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    c[it.key()].Fail("unknown field (expected one of: " + list + ")");
+  }
+}
+
+// What an array of the wrong size is told (the file's arrays and their meaning).
+std::string WrongSize(const std::string& prefix, std::size_t expected, std::size_t found) {
+  if (prefix == "/sensor_alarms/thresholds")
+    return "must hold 3 rows (states 1-3), found " + std::to_string(found);
+  if (prefix == "/sensor_alarms/thresholds/#")
+    return "must hold 3 thresholds (eta_1i, eta_2i, eta_3i)";
+  if (prefix == "/mmo/observers") return "must name 3 observers (the MMOs of states 1, 2, 3)";
+  if (prefix == "/mmo/thresholds_cm") return "must hold 3 objects (one per MMO)";
+  return "expected " + std::to_string(expected) + " numbers, found " + std::to_string(found);
+}
+
+// The cursor of element (i, j) of field f: every object on the way checked for unknown keys and
+// every array for its size. Returns false (and leaves *at at the object) when the last key is
+// missing and the field is optional.
+bool Locate(const JsonCursor& root, const FdiParamField& f, std::size_t i, std::size_t j,
+            JsonCursor* at) {
+  const std::vector<std::string> t = PathTokens(f.path);
+  JsonCursor c = root;
+  std::size_t index = 0;
+  for (std::size_t n = 0; n < t.size(); ++n) {
+    const std::string prefix = Prefix(t, n);
+    if (t[n] == "#") {
+      const std::size_t dim = f.dims[index];
+      if (c.Size() != dim) c.Fail(WrongSize(prefix, dim, c.Size()));
+      c = c[index == 0 ? i : j];
+      ++index;
+      continue;
+    }
+    RejectUnknownKeys(c, prefix);
+    if (n + 1 == t.size() && f.optional() && !c.Has(t[n])) {
+      *at = c;
+      return false;
+    }
+    c = c[t[n]];
+  }
+  *at = c;
+  return true;
+}
+
+// Element (i, j) of field f as the double the runtime's field list takes (runtime::
+// SetFdiParamValue); the type checks only: ranges are the runtime's (CheckFdiParameters).
+double ReadElement(const JsonCursor& root, const FdiParamField& f, std::size_t i, std::size_t j,
+                   double sample_time_s) {
+  if (f.derived()) return sample_time_s;  // the controllers' sample time is the file's
+  JsonCursor c = root;
+  if (!Locate(root, f, i, j, &c)) return f.default_value;
+  switch (f.kind) {
+    case FdiFieldKind::kReal:
+      return c.Number();
+    case FdiFieldKind::kCount:
+      return static_cast<double>(c.IntegerInRange(0, kMaxCount));
+    case FdiFieldKind::kFlag:
+      return c.Bool() ? 1.0 : 0.0;
+    case FdiFieldKind::kChoice: {
+      const runtime::FdiChoices& choices = *runtime::FdiParamChoices(f.id);
+      const std::string name = c.Choice({choices.names[0], choices.names[1]});
+      return name == choices.names[0] ? 0.0 : 1.0;
+    }
+    case FdiFieldKind::kSlot: {
+      const std::string name = c.String();
+      const int slot = FdiObserverSlot(name);
+      if (slot < 0) c.Fail("\"" + name + "\" is not one of x12, x13, x21, x23, x31, x32");
+      return slot;
+    }
+  }
+  return 0.0;
+}
+
+// The message of a refused element (runtime::FdiParamCheck), at its JSON pointer.
+[[noreturn]] void Refuse(const JsonCursor& root, const runtime::FdiParameters<double>& p,
+                         const runtime::FdiParamCheck& check) {
+  const FdiParamField& f = runtime::FdiParamFieldOf(check.field);
+  JsonCursor c = root;
+  Locate(root, f, check.i, check.j, &c);
+  const double v = runtime::FdiParamValue(p, check.field, check.i, check.j);
+  const bool count = f.kind == FdiFieldKind::kCount;
+  const std::string value = count ? std::to_string(static_cast<long long>(v)) : FormatNumber(v);
+  const auto bound = [count](double b) {
+    return count ? std::to_string(static_cast<long long>(b)) : FormatNumber(b);
+  };
+  switch (check.problem) {
+    case runtime::FdiParamProblem::kRepeated:
+      c.Fail("\"" + FdiObserverNames()[static_cast<std::size_t>(v)] + "\" is already MMO " +
+             std::to_string(check.other + 1));
+    case runtime::FdiParamProblem::kNotAbove: {
+      const FdiParamField& other = runtime::FdiParamFieldOf(f.above);
+      c.Fail("must be > " + PathTokens(other.path).back() + " (" +
+             std::to_string(runtime::FdiParamValue(p, f.above, check.i, check.j)) + ")");
+    }
+    case runtime::FdiParamProblem::kNotFinite:
+      c.Fail("number is not finite");
+    case runtime::FdiParamProblem::kBelowMin:
+    case runtime::FdiParamProblem::kAboveMax:
+    case runtime::FdiParamProblem::kOk:
+      break;
+  }
+  if (!count && std::isinf(f.hi)) {
+    c.Fail(std::string("must be ") + (f.lo_open() ? "> " : ">= ") + bound(f.lo) + ", found " +
+           value);
+  }
+  c.Fail(value + " is outside [" + bound(f.lo) + ", " + bound(f.hi) + "]");
 }
 
 }  // namespace
 
 const std::array<std::string, 6>& FdiObserverNames() {
-  static const std::array<std::string, 6> names = {"x12", "x13", "x21", "x23", "x31", "x32"};
+  static const std::array<std::string, 6> names = {
+      runtime::kFdiObserverSlotNames[0], runtime::kFdiObserverSlotNames[1],
+      runtime::kFdiObserverSlotNames[2], runtime::kFdiObserverSlotNames[3],
+      runtime::kFdiObserverSlotNames[4], runtime::kFdiObserverSlotNames[5]};
   return names;
 }
 
@@ -114,9 +209,7 @@ int FdiObserverSlot(const std::string& name) {
 FdiConfig ParseFdiConfig(const std::string& text, const std::string& source) {
   const JsonCursor root = JsonCursor::Parse(text, source);
   root.RequireObject();
-  root.RejectUnknownKeys({"schema", "description", "sample_time_s", "band_cm", "sensor_alarms",
-                          "actuator_detection", "mmo", "live_zero", "confirmation", "control",
-                          "reconfiguration", "calibration"});
+  RejectUnknownKeys(root, "");
   const std::string schema = root["schema"].String();
   if (schema != kFdiConfigSchema) {
     root["schema"].Fail("expected \"" + std::string(kFdiConfigSchema) + "\", found \"" + schema +
@@ -134,53 +227,17 @@ FdiConfig ParseFdiConfig(const std::string& text, const std::string& source) {
     out.band_min_cm = band[0];
     out.band_max_cm = band[1];
   }
-  ReadSensorAlarms(root["sensor_alarms"], &p.sensor_alarms);
-
-  const JsonCursor act = root["actuator_detection"];
-  act.RequireObject();
-  act.RejectUnknownKeys({"function", "eta_a_threshold", "persistence_samples", "hold_off_samples",
-                         "rearm_samples", "onset_fraction"});
-  const std::string function =
-      act.Has("function") ? act["function"].Choice({"paper", "tank1_residual"}) : "paper";
-  p.detection = function == "paper" ? runtime::DetectionFunction::kPaper
-                                    : runtime::DetectionFunction::kTank1Residual;
-  p.onset_fraction = act.Has("onset_fraction") ? act["onset_fraction"].NumberInRange(0, 1) : 0.1;
-  p.actuator.eta_a_threshold = act["eta_a_threshold"].PositiveNumber();
-  p.actuator.persistence = Count(act["persistence_samples"]);
-  p.actuator.hold_off = Count(act["hold_off_samples"]);
-  p.rearm_samples = act.Has("rearm_samples") ? Count(act["rearm_samples"]) : 0;
-
-  ReadMmo(root["mmo"], &p);
-
-  const JsonCursor lz = root["live_zero"];
-  lz.RequireObject();
-  lz.RejectUnknownKeys({"enabled", "threshold_ma", "persistence_samples"});
-  p.live_zero_enabled = lz["enabled"].Bool();
-  p.live_zero.live_zero_ma = lz["threshold_ma"].NumberInRange(0.0, 4.0);
-  p.live_zero.persistence = Count(lz["persistence_samples"]);
-
-  const JsonCursor conf = root["confirmation"];
-  conf.RequireObject();
-  conf.RejectUnknownKeys({"persistence_samples", "hold_off_samples", "required_mmos"});
-  p.confirmation.persistence = Count(conf["persistence_samples"]);
-  p.confirmation.hold_off = Count(conf["hold_off_samples"]);
-  p.confirmation.required_mmos =
-      conf.Has("required_mmos")
-          ? static_cast<std::uint32_t>(conf["required_mmos"].IntegerInRange(1, 3))
-          : 3;
-
-  const JsonCursor control = root["control"];
-  control.RequireObject();
-  control.RejectUnknownKeys({"u1", "u2", "u2_held_pct"});
-  p.u1_control = ReadController(control["u1"], out.sample_time_s);
-  p.u2_control = ReadController(control["u2"], out.sample_time_s);
-  p.u2_held_pct = control["u2_held_pct"].NumberInRange(0, 100);
-
-  const JsonCursor reconf = root["reconfiguration"];
-  reconf.RequireObject();
-  reconf.RejectUnknownKeys({"on_actuator_alarm", "on_sensor_alarm"});
-  p.reconfigure_on_alarm = reconf["on_actuator_alarm"].Bool();
-  p.sensor_reconfiguration = reconf["on_sensor_alarm"].Bool();
+  // Every parameter of the field list (runtime/fdi_fields.h), then the runtime's one validation.
+  for (const FdiParamField& f : kFdiParamFields) {
+    for (std::size_t i = 0; i < f.dims[0]; ++i) {
+      for (std::size_t j = 0; j < f.dims[1]; ++j) {
+        runtime::SetFdiParamValue(&p, f.id, i, j, ReadElement(root, f, i, j, out.sample_time_s));
+      }
+    }
+  }
+  const runtime::FdiParamCheck check =
+      runtime::CheckFdiParameters(p, static_cast<std::size_t>(kFdiMaxRewindSamples));
+  if (!check.ok()) Refuse(root, p, check);
 
   if (root.Has("calibration")) {
     root["calibration"].RequireObject();
@@ -198,45 +255,37 @@ ordered_json FdiConfigJson(const FdiConfig& c) {
   j["description"] = c.description;
   j["sample_time_s"] = c.sample_time_s;
   j["band_cm"] = {c.band_min_cm, c.band_max_cm};
-  ordered_json rows = ordered_json::array();
-  for (const auto& row : p.sensor_alarms.threshold) rows.push_back({row[0], row[1], row[2]});
-  j["sensor_alarms"] = {{"thresholds", rows},
-                        {"persistence_samples", p.sensor_alarms.persistence},
-                        {"hold_off_samples", p.sensor_alarms.hold_off}};
-  j["actuator_detection"] = {
-      {"function", p.detection == runtime::DetectionFunction::kPaper ? "paper" : "tank1_residual"},
-      {"eta_a_threshold", p.actuator.eta_a_threshold},
-      {"persistence_samples", p.actuator.persistence},
-      {"hold_off_samples", p.actuator.hold_off},
-      {"rearm_samples", p.rearm_samples},
-      {"onset_fraction", p.onset_fraction}};
-  ordered_json names = ordered_json::array(), thresholds = ordered_json::array();
-  for (int i = 0; i < 3; ++i) {
-    names.push_back(FdiObserverNames()[p.mmo_observer[i]]);
-    const auto& t = p.mmo_thresholds[i];
-    thresholds.push_back({{"a", t.gamma_a}, {"b", t.gamma_b}, {"c", t.gamma_c}, {"u", t.gamma_u}});
+  for (const FdiParamField& f : kFdiParamFields) {
+    if (f.derived()) continue;  // written once, at its own key
+    const std::vector<std::string> t = PathTokens(f.path);
+    for (std::size_t i = 0; i < f.dims[0]; ++i) {
+      for (std::size_t k = 0; k < f.dims[1]; ++k) {
+        ordered_json* node = &j;
+        std::size_t index = 0;
+        for (const std::string& token : t) {
+          node = token == "#" ? &(*node)[index++ == 0 ? i : k] : &(*node)[token];
+        }
+        const double v = runtime::FdiParamValue(p, f.id, i, k);
+        switch (f.kind) {
+          case FdiFieldKind::kReal:
+            *node = v;
+            break;
+          case FdiFieldKind::kCount:
+            *node = static_cast<std::uint32_t>(v);
+            break;
+          case FdiFieldKind::kFlag:
+            *node = v != 0.0;
+            break;
+          case FdiFieldKind::kChoice:
+            *node = runtime::FdiParamChoices(f.id)->names[static_cast<std::size_t>(v)];
+            break;
+          case FdiFieldKind::kSlot:
+            *node = FdiObserverNames()[static_cast<std::size_t>(v)];
+            break;
+        }
+      }
+    }
   }
-  j["mmo"] = {{"observers", names},
-              {"thresholds_cm", thresholds},
-              {"f_u", p.fu_mode == runtime::FuMode::kPaper ? "paper" : "residual"},
-              {"exclusive", p.exclusive},
-              {"offset_correction", p.mmo_offset_correction},
-              {"elimination", p.mmo_elimination},
-              {"c_min_move_pct", p.c_min_move_pct},
-              {"c_min_control_error_cm", p.c_min_control_error_cm},
-              {"separation_cm", p.mmo_separation_cm},
-              {"rewind_samples", p.mmo_rewind_samples}};
-  j["live_zero"] = {{"enabled", p.live_zero_enabled},
-                    {"threshold_ma", p.live_zero.live_zero_ma},
-                    {"persistence_samples", p.live_zero.persistence}};
-  j["confirmation"] = {{"persistence_samples", p.confirmation.persistence},
-                       {"hold_off_samples", p.confirmation.hold_off},
-                       {"required_mmos", p.confirmation.required_mmos}};
-  j["control"] = {{"u1", ControllerJson(p.u1_control)},
-                  {"u2", ControllerJson(p.u2_control)},
-                  {"u2_held_pct", p.u2_held_pct}};
-  j["reconfiguration"] = {{"on_actuator_alarm", p.reconfigure_on_alarm},
-                          {"on_sensor_alarm", p.sensor_reconfiguration}};
   j["calibration"] = ordered_json::parse(c.calibration.dump());
   return j;
 }

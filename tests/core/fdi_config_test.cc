@@ -167,6 +167,17 @@ TEST(FdiConfigTest, SaveWritesTheCanonicalForm) {
   fs::remove_all(dir);
 }
 
+// Load -> save of the committed file gives its very bytes.
+TEST(FdiConfigTest, SavingTheCommittedFileRewritesItByteForByte) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("anfis_fdi_config_bytes_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "fdi.json").string();
+  SaveFdiConfig(LoadFdiConfig(kCommitted), path);
+  EXPECT_EQ(ReadFile(path), ReadFile(kCommitted));
+  fs::remove_all(dir);
+}
+
 // The committed file, edited at one JSON pointer, must fail there.
 struct BadCase {
   const char* name;
@@ -279,6 +290,70 @@ TEST(FdiConfigTest, BadInputNamesTheJsonPointer) {
        "/calibration", "object"},
   };
   for (const BadCase& c : cases) ExpectRejected(c);
+}
+
+// Values the runtime once clamped silently (persistence 0 as 1, a hold-off of 2^32 - 1 as
+// 2^32 - 2, required_mmos into 1 ... 3) are refused with their JSON pointer.
+TEST(FdiConfigTest, FormerlyClampedValuesAreRefused) {
+  const BadCase cases[] = {
+      {"sensor persistence 0",
+       [](ordered_json* j) { (*j)["sensor_alarms"]["persistence_samples"] = 0; },
+       "/sensor_alarms/persistence_samples", "outside [1, 4294967295]"},
+      {"actuator persistence 0",
+       [](ordered_json* j) { (*j)["actuator_detection"]["persistence_samples"] = 0; },
+       "/actuator_detection/persistence_samples", "outside"},
+      {"live zero persistence 0",
+       [](ordered_json* j) { (*j)["live_zero"]["persistence_samples"] = 0; },
+       "/live_zero/persistence_samples", "outside"},
+      {"confirmation persistence 0",
+       [](ordered_json* j) { (*j)["confirmation"]["persistence_samples"] = 0; },
+       "/confirmation/persistence_samples", "outside"},
+      {"sensor hold-off 2^32 - 1",
+       [](ordered_json* j) { (*j)["sensor_alarms"]["hold_off_samples"] = 0xffffffffu; },
+       "/sensor_alarms/hold_off_samples", "outside [0, 4294967294]"},
+      {"actuator hold-off 2^32 - 1",
+       [](ordered_json* j) { (*j)["actuator_detection"]["hold_off_samples"] = 0xffffffffu; },
+       "/actuator_detection/hold_off_samples", "outside"},
+      {"confirmation hold-off 2^32 - 1",
+       [](ordered_json* j) { (*j)["confirmation"]["hold_off_samples"] = 0xffffffffu; },
+       "/confirmation/hold_off_samples", "outside"},
+      {"u2 held above 100 %", [](ordered_json* j) { (*j)["control"]["u2_held_pct"] = 101; },
+       "/control/u2_held_pct", "outside"},
+  };
+  for (const BadCase& c : cases) ExpectRejected(c);
+  ordered_json j = CommittedJson();
+  j["confirmation"]["hold_off_samples"] = 0xfffffffeu;
+  j["sensor_alarms"]["persistence_samples"] = 1;
+  const FdiConfig c = ParseFdiConfig(j.dump(), "limits.json");
+  EXPECT_EQ(c.params.confirmation.hold_off, 0xfffffffeu);
+  EXPECT_EQ(c.params.sensor_alarms.persistence, 1u);
+}
+
+// The runtime's one validation names the field and element that failed; the loader's pointer
+// is that field's path.
+TEST(FdiConfigTest, RuntimeCheckNamesTheFieldTheLoaderReports) {
+  const FdiConfig c = LoadFdiConfig(kCommitted);
+  EXPECT_TRUE(runtime::CheckFdiParameters(c.params).ok());
+  runtime::FdiParameters<double> p = c.params;
+  p.mmo_thresholds[2].gamma_b = 0;
+  runtime::FdiParamCheck r = runtime::CheckFdiParameters(p);
+  EXPECT_EQ(r.field, runtime::FdiParam::kGammaB);
+  EXPECT_EQ(r.i, 2);
+  EXPECT_EQ(r.problem, runtime::FdiParamProblem::kBelowMin);
+  EXPECT_STREQ(runtime::FdiParamFieldOf(r.field).path, "/mmo/thresholds_cm/#/b");
+  p = c.params;
+  p.mmo_observer[2] = p.mmo_observer[0];
+  r = runtime::CheckFdiParameters(p);
+  EXPECT_EQ(r.field, runtime::FdiParam::kMmoObserver);
+  EXPECT_EQ(r.problem, runtime::FdiParamProblem::kRepeated);
+  EXPECT_EQ(r.i, 2);
+  EXPECT_EQ(r.other, 0);
+  p = c.params;
+  p.mmo_rewind_samples = 61;
+  EXPECT_TRUE(runtime::CheckFdiParameters(p).ok());
+  r = runtime::CheckFdiParameters(p, 60);  // an FdiSystem with MaxRewind 60
+  EXPECT_EQ(r.field, runtime::FdiParam::kRewind);
+  EXPECT_EQ(r.problem, runtime::FdiParamProblem::kAboveMax);
 }
 
 TEST(FdiConfigTest, LimitsAreInclusive) {

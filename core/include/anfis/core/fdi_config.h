@@ -20,7 +20,7 @@ namespace anfis {
 
 inline constexpr char kFdiConfigSchema[] = "anfis.fdi/1";
 // Largest MMO rewind window a configuration may ask for (samples): the host runtime's MaxRewind.
-inline constexpr long long kFdiMaxRewindSamples = 600;
+inline constexpr long long kFdiMaxRewindSamples = runtime::kFdiMaxRewindSamples;
 
 // The observer names of the six slots, in the runtime's slot order: x12, x13, x21, x23, x31, x32.
 const std::array<std::string, 6>& FdiObserverNames();
