@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <utility>
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
@@ -174,72 +175,50 @@ std::string EmitObserver(const FdiObserverSet& set, std::size_t slot, const FdiC
 std::string U32(std::uint32_t v) { return std::to_string(v) + "u"; }
 std::string Bool(bool b) { return b ? "true" : "false"; }
 
-std::string EmitController(const std::string& name, const runtime::StateFeedbackConfig<double>& c,
-                           const NumberFormat& fmt) {
-  std::string s;
-  for (int i = 0; i < 3; ++i) {
-    s += "  p." + name + ".gains.k[" + std::to_string(i) + "] = " + fmt(c.gains.k[i]) + ";\n";
+// "mmo_thresholds[i].gamma_a" with i, j = 1, 0 -> "mmo_thresholds[1].gamma_a".
+std::string MemberAt(const char* member, std::size_t i, std::size_t j) {
+  std::string s = member;
+  for (const auto& [name, value] : {std::pair<const char*, std::size_t>{"[i]", i}, {"[j]", j}}) {
+    const std::size_t at = s.find(name);
+    if (at != std::string::npos) s.replace(at, 3, "[" + std::to_string(value) + "]");
   }
-  s += "  p." + name + ".gains.k_i = " + fmt(c.gains.k_i) + ";\n";
-  s += "  p." + name + ".sample_time_s = " + fmt(c.sample_time_s) + ";\n";
-  s += "  p." + name + ".u_min_pct = " + fmt(c.u_min_pct) + ";\n";
-  s += "  p." + name + ".u_max_pct = " + fmt(c.u_max_pct) + ";\n";
-  s += "  p." + name + ".tracking_time_s = " + fmt(c.tracking_time_s) + ";\n";
   return s;
 }
 
+// Every parameter of the field list (runtime/fdi_fields.h), in its order.
 std::string EmitParameters(const FdiParameters<double>& p, const NumberFormat& fmt) {
   std::string s = "constexpr ::anfis::runtime::FdiParameters<Scalar> MakeFdiParameters() {\n";
   s += "  ::anfis::runtime::FdiParameters<Scalar> p{};\n";
-  s += "  // Sensor decision functions, eqs. (17)-(18).\n";
-  for (int i = 0; i < 3; ++i) {
-    for (int m = 0; m < 3; ++m) {
-      s += "  p.sensor_alarms.threshold[" + std::to_string(i) + "][" + std::to_string(m) +
-           "] = " + fmt(p.sensor_alarms.threshold[i][m]) + ";\n";
+  for (const runtime::FdiParamField& f : runtime::kFdiParamFields) {
+    if (f.comment != nullptr) s += std::string("  // ") + f.comment + "\n";
+    for (std::size_t i = 0; i < f.dims[0]; ++i) {
+      for (std::size_t j = 0; j < f.dims[1]; ++j) {
+        const double v = runtime::FdiParamValue(p, f.id, i, j);
+        std::string value;
+        switch (f.kind) {
+          case runtime::FdiFieldKind::kReal:
+            value = fmt(v) + ";";
+            break;
+          case runtime::FdiFieldKind::kCount:
+            value = U32(static_cast<std::uint32_t>(v)) + ";";
+            break;
+          case runtime::FdiFieldKind::kFlag:
+            value = Bool(v != 0.0) + ";";
+            break;
+          case runtime::FdiFieldKind::kChoice: {
+            const runtime::FdiChoices& c = *runtime::FdiParamChoices(f.id);
+            value = std::string(c.type) + "::" + c.enumerators[static_cast<std::size_t>(v)] + ";";
+            break;
+          }
+          case runtime::FdiFieldKind::kSlot:
+            value = U32(static_cast<std::uint32_t>(v)) + ";  // " +
+                    FdiObserverNames()[static_cast<std::size_t>(v)];
+            break;
+        }
+        s += "  p." + MemberAt(f.member, i, j) + " = " + value + "\n";
+      }
     }
   }
-  s += "  p.sensor_alarms.persistence = " + U32(p.sensor_alarms.persistence) + ";\n";
-  s += "  p.sensor_alarms.hold_off = " + U32(p.sensor_alarms.hold_off) + ";\n";
-  s += "  // Actuator fault detection, eq. (19).\n";
-  s += "  p.actuator.eta_a_threshold = " + fmt(p.actuator.eta_a_threshold) + ";\n";
-  s += "  p.actuator.persistence = " + U32(p.actuator.persistence) + ";\n";
-  s += "  p.actuator.hold_off = " + U32(p.actuator.hold_off) + ";\n";
-  s += "  // Multiple-model observers, eqs. (20)-(22).\n";
-  for (int i = 0; i < 3; ++i) {
-    const std::string t = "  p.mmo_thresholds[" + std::to_string(i) + "].";
-    s += "  p.mmo_observer[" + std::to_string(i) + "] = " + std::to_string(p.mmo_observer[i]) +
-         "u;  // " + FdiObserverNames()[p.mmo_observer[i]] + "\n";
-    s += t + "gamma_a = " + fmt(p.mmo_thresholds[i].gamma_a) + ";\n";
-    s += t + "gamma_b = " + fmt(p.mmo_thresholds[i].gamma_b) + ";\n";
-    s += t + "gamma_c = " + fmt(p.mmo_thresholds[i].gamma_c) + ";\n";
-    s += t + "gamma_u = " + fmt(p.mmo_thresholds[i].gamma_u) + ";\n";
-  }
-  s += std::string("  p.fu_mode = ::anfis::runtime::FuMode::") +
-       (p.fu_mode == runtime::FuMode::kPaper ? "kPaper" : "kResidual") + ";\n";
-  s += "  p.exclusive = " + Bool(p.exclusive) + ";\n";
-  s += "  p.mmo_offset_correction = " + Bool(p.mmo_offset_correction) + ";\n";
-  s += "  p.mmo_elimination = " + Bool(p.mmo_elimination) + ";\n";
-  s += "  p.c_min_move_pct = " + fmt(p.c_min_move_pct) + ";\n";
-  s += "  p.c_min_control_error_cm = " + fmt(p.c_min_control_error_cm) + ";\n";
-  s += "  p.mmo_separation_cm = " + fmt(p.mmo_separation_cm) + ";\n";
-  s += "  p.rearm_samples = " + U32(p.rearm_samples) + ";\n";
-  s += std::string("  p.detection = ::anfis::runtime::DetectionFunction::") +
-       (p.detection == runtime::DetectionFunction::kPaper ? "kPaper" : "kTank1Residual") + ";\n";
-  s += "  p.onset_fraction = " + fmt(p.onset_fraction) + ";\n";
-  s += "  p.live_zero_enabled = " + Bool(p.live_zero_enabled) + ";\n";
-  s += "  p.live_zero.live_zero_ma = " + fmt(p.live_zero.live_zero_ma) + ";\n";
-  s += "  p.live_zero.persistence = " + U32(p.live_zero.persistence) + ";\n";
-  s += "  // Confirmation, eq. (23).\n";
-  s += "  p.confirmation.persistence = " + U32(p.confirmation.persistence) + ";\n";
-  s += "  p.confirmation.hold_off = " + U32(p.confirmation.hold_off) + ";\n";
-  s += "  p.confirmation.required_mmos = " + U32(p.confirmation.required_mmos) + ";\n";
-  s += "  p.mmo_rewind_samples = " + U32(p.mmo_rewind_samples) + ";\n";
-  s += "  // Control (Fig. 3) and reconfiguration, eq. (24).\n";
-  s += EmitController("u1_control", p.u1_control, fmt);
-  s += EmitController("u2_control", p.u2_control, fmt);
-  s += "  p.u2_held_pct = " + fmt(p.u2_held_pct) + ";\n";
-  s += "  p.reconfigure_on_alarm = " + Bool(p.reconfigure_on_alarm) + ";\n";
-  s += "  p.sensor_reconfiguration = " + Bool(p.sensor_reconfiguration) + ";\n";
   s += "  return p;\n}\n";
   return s;
 }

@@ -656,24 +656,27 @@ constexpr ::anfis::runtime::FdiParameters<Scalar> MakeFdiParameters() {
   p.sensor_alarms.persistence = 5u;
   p.sensor_alarms.hold_off = 60u;
   // Actuator fault detection, eq. (19).
+  p.detection = ::anfis::runtime::DetectionFunction::kTank1Residual;
   p.actuator.eta_a_threshold = 0.46988002497990666;
   p.actuator.persistence = 2u;
   p.actuator.hold_off = 60u;
+  p.rearm_samples = 120u;
+  p.onset_fraction = 0.10000000000000001;
   // Multiple-model observers, eqs. (20)-(22).
   p.mmo_observer[0] = 0u;  // x12
-  p.mmo_thresholds[0].gamma_a = 0.77974582037518481;
-  p.mmo_thresholds[0].gamma_b = 0.43324564750974304;
-  p.mmo_thresholds[0].gamma_c = 0.6682809388665607;
-  p.mmo_thresholds[0].gamma_u = 0.72520944463774661;
   p.mmo_observer[1] = 1u;  // x13
-  p.mmo_thresholds[1].gamma_a = 0.63842063936129101;
-  p.mmo_thresholds[1].gamma_b = 0.46503097132085536;
-  p.mmo_thresholds[1].gamma_c = 0.97898514866805719;
-  p.mmo_thresholds[1].gamma_u = 0.60600932693574627;
   p.mmo_observer[2] = 3u;  // x23
+  p.mmo_thresholds[0].gamma_a = 0.77974582037518481;
+  p.mmo_thresholds[1].gamma_a = 0.63842063936129101;
   p.mmo_thresholds[2].gamma_a = 0.65738442056897028;
+  p.mmo_thresholds[0].gamma_b = 0.43324564750974304;
+  p.mmo_thresholds[1].gamma_b = 0.46503097132085536;
   p.mmo_thresholds[2].gamma_b = 0.48272410684888989;
+  p.mmo_thresholds[0].gamma_c = 0.6682809388665607;
+  p.mmo_thresholds[1].gamma_c = 0.97898514866805719;
   p.mmo_thresholds[2].gamma_c = 0.86031381252267281;
+  p.mmo_thresholds[0].gamma_u = 0.72520944463774661;
+  p.mmo_thresholds[1].gamma_u = 0.60600932693574627;
   p.mmo_thresholds[2].gamma_u = 1.4969820850720659;
   p.fu_mode = ::anfis::runtime::FuMode::kResidual;
   p.exclusive = true;
@@ -682,9 +685,7 @@ constexpr ::anfis::runtime::FdiParameters<Scalar> MakeFdiParameters() {
   p.c_min_move_pct = 15.0;
   p.c_min_control_error_cm = 1.0;
   p.mmo_separation_cm = 0.40000000000000002;
-  p.rearm_samples = 120u;
-  p.detection = ::anfis::runtime::DetectionFunction::kTank1Residual;
-  p.onset_fraction = 0.10000000000000001;
+  p.mmo_rewind_samples = 60u;
   p.live_zero_enabled = true;
   p.live_zero.live_zero_ma = 3.6000000000000001;
   p.live_zero.persistence = 2u;
@@ -692,7 +693,6 @@ constexpr ::anfis::runtime::FdiParameters<Scalar> MakeFdiParameters() {
   p.confirmation.persistence = 3u;
   p.confirmation.hold_off = 0u;
   p.confirmation.required_mmos = 2u;
-  p.mmo_rewind_samples = 60u;
   // Control (Fig. 3) and reconfiguration, eq. (24).
   p.u1_control.gains.k[0] = 8.5643631842888688;
   p.u1_control.gains.k[1] = 10.029482096399709;
