@@ -585,8 +585,9 @@ TEST_F(EmitterTest, WriteEmittedCreatesTheFolderAndWritesEveryFile) {
 }
 
 // The pipeline's model errors (FdiObserverSet, before any emission) name the file and the field.
-// The C interface (c_interface.h): deterministic, sized from the capacity in the tables header,
-// and an error when that header is missing or declares no capacity.
+// The C interface (c_interface.h): deterministic, sized from the capacity and rewind of the
+// emitter's summary (the sizes the tables header declares), and an error for a summary that is
+// not an FDI emission.
 TEST_F(EmitterTest, CInterfaceIsSizedFromTheTablesCapacity) {
   EmitOptions options;
   options.file_prefix = "p_";
@@ -603,6 +604,14 @@ TEST_F(EmitterTest, CInterfaceIsSizedFromTheTablesCapacity) {
   const std::string tables =
       fdi.files[0].name == "p_fdi_tables.h" ? fdi.files[0].contents : fdi.files[1].contents;
   ASSERT_NE(tables.find("ObserverCapacity<7, 63, 9, 3>;"), std::string::npos);
+  // The summary carries what the tables header declares.
+  EXPECT_EQ(fdi.capacity.inputs, 7u);
+  EXPECT_EQ(fdi.capacity.mfs, 63u);
+  EXPECT_EQ(fdi.capacity.rules, 9u);
+  EXPECT_EQ(fdi.capacity.lag, 3u);
+  EXPECT_EQ(fdi.rewind_samples, config_.params.mmo_rewind_samples);
+  EXPECT_NE(tables.find("kRewindSamples = " + std::to_string(fdi.rewind_samples) + ";"),
+            std::string::npos);
   const std::size_t bytes = StateBytesBound(sizeof(double), 3, config_.params.mmo_rewind_samples);
   EXPECT_NE(c[0].contents.find("#define ANFIS_FDI_STATE_BYTES " + std::to_string(bytes) + "u"),
             std::string::npos)
@@ -610,24 +619,16 @@ TEST_F(EmitterTest, CInterfaceIsSizedFromTheTablesCapacity) {
   // A longer lag needs more state.
   EXPECT_GT(StateBytesBound(sizeof(double), 4, config_.params.mmo_rewind_samples), bytes);
   EXPECT_LT(StateBytesBound(sizeof(float), 3, config_.params.mmo_rewind_samples), bytes);
+  // The C interface takes the sizes from the summary, not from the header text.
+  EmitSummary longer = fdi;
+  longer.capacity.lag = 4;
+  const std::size_t bytes4 =
+      StateBytesBound(sizeof(double), 4, config_.params.mmo_rewind_samples);
+  EXPECT_NE(EmitCInterface(longer, config_, options)[0].contents.find(
+                "#define ANFIS_FDI_STATE_BYTES " + std::to_string(bytes4) + "u"),
+            std::string::npos);
 
-  EmitSummary no_tables = fdi;
-  for (EmittedFile& f : no_tables.files) f.name = "other_" + f.name;
-  EXPECT_THROW(EmitCInterface(no_tables, config_, options), Error);
-  for (const char* broken : {"ObserverCapacity<7, 63, 9, >;", "ObserverCapacity<7, 63, 9, 3 >;",
-                             "ObserverCapacity<7, 63, 9>;", "ObserverCapacity<x, 63, 9, 3>;"}) {
-    EmitSummary bad = fdi;
-    for (EmittedFile& f : bad.files) {
-      const std::size_t at = f.contents.find("ObserverCapacity<7, 63, 9, 3>;");
-      if (at != std::string::npos) f.contents.replace(at, 30, broken);
-    }
-    try {
-      EmitCInterface(bad, config_, options);
-      ADD_FAILURE() << "no error for " << broken;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("declares no Capacity"), std::string::npos) << e.what();
-    }
-  }
+  EXPECT_THROW(EmitCInterface(EmitSummary{}, config_, options), Error);
 }
 
 TEST_F(EmitterTest, MissingOrWrongModelsAreClearErrors) {

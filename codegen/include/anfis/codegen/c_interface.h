@@ -10,7 +10,7 @@
 //             the scalar types agree and that the C codes equal the runtime's enumerators
 // <c> is the C++ namespace with "::" as "_" plus "_" (anfis_fdi -> anfis_fdi_init); macros take
 // it in upper case (ANFIS_FDI_ALARM_NONE). The state size is an upper bound computed from the
-// observers' capacity and the rewind window (see StateBytesBound in c_interface.cc); the
+// observers' capacity and the rewind window of the emitter's summary (StateBytesBound); the
 // static_assert, not the bound, is what guarantees it on a target.
 // Determinism: the text depends only on the inputs and options (same banner as the tables).
 #pragma once
@@ -23,9 +23,9 @@
 
 namespace anfis::codegen {
 
-// The C files for the FDI that EmitFdi(observers, config, options) produced as `fdi` (its tables
-// header gives the observers' capacity). Throws Error when the options are invalid or `fdi` does
-// not hold the tables header of these options.
+// The C files for the FDI that EmitFdi(observers, config, options) produced as `fdi` (its
+// capacity and rewind_samples size the state). Throws Error when the options are invalid or `fdi`
+// is not the summary of an FDI emission.
 std::vector<EmittedFile> EmitCInterface(const EmitSummary& fdi, const FdiConfig& config,
                                         const EmitOptions& options);
 

@@ -50,10 +50,22 @@ struct EmittedFile {
   std::string contents;
 };
 
+// The observers' storage the emitter fitted (fdi_tables.h: `Capacity`, runtime ObserverCapacity):
+// the largest number of inputs, MFs, rules and regressor lag (samples) over the six observers.
+struct EmittedCapacity {
+  std::size_t inputs = 0;
+  std::size_t mfs = 0;
+  std::size_t rules = 0;
+  std::size_t lag = 0;
+};
+
 struct EmitSummary {
   std::vector<EmittedFile> files;
   std::string input_hash;       // "fnv1a64:0123456789abcdef"
   std::size_t table_bytes = 0;  // static footprint of the constexpr tables (sizeof, this host)
+  // EmitFdi only (zero otherwise): the sizes of the emitted FdiSystem, for the C interface.
+  EmittedCapacity capacity;        // `Capacity` of fdi_tables.h
+  std::size_t rewind_samples = 0;  // `kRewindSamples` of fdi_tables.h (MaxRewind)
   std::string BriefReport() const;
 };
 
