@@ -8,6 +8,7 @@
 #include "anfis/core/error.h"
 #include "anfis/core/version.h"
 #include "anfis/runtime/dedicated_observer.h"
+#include "anfis/runtime/fdi_fields.h"
 #include "anfis/runtime/fdi_system.h"
 
 namespace anfis::codegen {
@@ -55,6 +56,79 @@ std::string DoubleLiteral(double v) {
   std::string s = buf;
   if (s.find_first_of(".eE") == std::string::npos) s += ".0";
   return s;
+}
+
+// The C type of an output field: the scalar, or the fixed-width integer of a flag, code or index.
+std::string CType(runtime::FdiOutKind kind, const std::string& scalar) {
+  switch (kind) {
+    case runtime::FdiOutKind::kReal:
+      return scalar;
+    case runtime::FdiOutKind::kIndex:
+      return "int32_t";
+    case runtime::FdiOutKind::kFlag:
+    case runtime::FdiOutKind::kCode:
+      break;
+  }
+  return "uint8_t";
+}
+
+// "[6]", "[3][4]" or "" for the dimensions of an output field.
+std::string Dims(const runtime::FdiOutField& f) {
+  std::string d;
+  if (f.dims[0] > 1) d += "[" + std::to_string(f.dims[0]) + "]";
+  if (f.dims[1] > 1) d += "[" + std::to_string(f.dims[1]) + "]";
+  return d;
+}
+
+// The members of the C output struct: every output of the field list (runtime/fdi_fields.h) that
+// has a C name, in its order, each after its comment ('~' = the macro prefix m).
+std::string OutputMembers(const std::string& scalar, const std::string& m) {
+  std::string h;
+  for (const runtime::FdiOutField& f : runtime::kFdiOutFields) {
+    if (f.c_name == nullptr) continue;
+    std::string comment = f.c_comment;
+    for (std::size_t at; (at = comment.find('~')) != std::string::npos;) comment.replace(at, 1, m);
+    h += "  /* " + comment + " */\n  " + CType(f.kind, scalar) + " " + f.c_name + Dims(f) + ";\n";
+  }
+  return h;
+}
+
+// The copy of FdiOutput `o` into the C struct `out`, field by field of the list.
+std::string OutputCopy() {
+  std::string c;
+  for (const runtime::FdiOutField& f : runtime::kFdiOutFields) {
+    if (f.c_name == nullptr) continue;
+    std::string from = std::string("o.") + f.member;
+    std::string to = std::string("out->") + f.c_name;
+    std::string indent = "  ";
+    std::string loops;
+    const char* const names[2] = {"i", "j"};
+    for (int k = 0; k < 2; ++k) {
+      if (f.dims[k] <= 1) continue;
+      loops += indent + "for (int " + names[k] + " = 0; " + names[k] + " < " +
+               std::to_string(f.dims[k]) + "; ++" + names[k] + ") {\n";
+      to += std::string("[") + names[k] + "]";
+      indent += "  ";
+    }
+    switch (f.kind) {
+      case runtime::FdiOutKind::kReal:
+        break;
+      case runtime::FdiOutKind::kFlag:
+        from = "Flag(" + from + ")";
+        break;
+      case runtime::FdiOutKind::kCode:
+        from = "static_cast<std::uint8_t>(" + from + ")";
+        break;
+      case runtime::FdiOutKind::kIndex:
+        from = "static_cast<std::int32_t>(" + from + ")";
+        break;
+    }
+    c += loops + indent + to + " = " + from + ";\n";
+    for (indent.resize(indent.size() - 2); indent.size() >= 2; indent.resize(indent.size() - 2)) {
+      c += indent + "}\n";
+    }
+  }
+  return c;
 }
 
 std::string Header(const std::string& banner, const std::string& p, const std::string& m,
@@ -110,29 +184,7 @@ std::string Header(const std::string& banner, const std::string& p, const std::s
   h += "} " + p + "input;\n\n";
   h += "/* What the FDI computed at sample k; flags are 0 or 1. */\n";
   h += "typedef struct {\n";
-  h += "  " + s +
-       " x_hat_cm[6];           /* x12, x13, x21, x23, x31, x32: state i from sensor j */\n";
-  h += "  /* " + m + "OBSERVER_* */\n  uint8_t observer_status[6];\n";
-  h +=
-      "  " + s + " sensor_f_cm[3][3];     /* [state][m]: error functions f_mi, eqs. (17)-(18) */\n";
-  h += "  /* [state][m]: decision functions eta_mi, cm^2 */\n  " + s + " sensor_eta[3][3];\n";
-  h += "  /* confirmed sensor alarm: sensor 0..2, or -1 */\n  int32_t failed_sensor;\n";
-  h += "  /* eq. (19), cm^6 */\n  " + s + " eta_a;\n";
-  h += "  /* what F_ACT compares with its threshold */\n  " + s + " detection;\n";
-  h += "  /* actuator fault detected (F_ACT) */\n  uint8_t f_act;\n";
-  h += "  /* the multiple-model observers run */\n  uint8_t mmo_active;\n";
-  h += "  /* [MMO][A, B, C, U], eq. (20) */\n  " + s + " mmo_estimate_cm[3][4];\n";
-  h += "  /* error functions f_A ... f_U, eq. (20) */\n  " + s + " mmo_f_cm[3][4];\n";
-  h +=
-      "  uint8_t mmo_identified[3][4];      /* model explains the measurement, eqs. (21)-(22) */\n";
-  h += "  /* u1 loop current below its live zero */\n  uint8_t loop_lost;\n";
-  h += "  /* this sample's agreed fault, " + m + "ALARM_* */\n  uint8_t candidate;\n";
-  h += "  /* confirmed (latched) alarm, " + m + "ALARM_* */\n  uint8_t alarm;\n";
-  h += "  /* h3 is controlled by u2, eq. (24) */\n  uint8_t reconfigured;\n";
-  h += "  /* interlock request: close CV1, pump P1 off */\n  uint8_t isolate_cv1;\n";
-  h += "  /* levels the control law used, cm */\n  " + s + " x_feedback_cm[3];\n";
-  h += "  /* CV1 command until the next sample, % */\n  " + s + " u1_cmd_pct;\n";
-  h += "  /* CV2 command until the next sample, % */\n  " + s + " u2_cmd_pct;\n";
+  h += OutputMembers(s, m);
   h += "} " + p + "output;\n\n";
   h += "/* Caller-owned state of one FDI: opaque, aligned for every member type. */\n";
   h += "typedef struct {\n  union {\n    unsigned char bytes[" + m +
@@ -210,26 +262,8 @@ std::string Source(const std::string& banner, const std::string& p, const std::s
   c += "  x.u1_seen_pct = in->u1_seen_pct;\n  x.u2_seen_pct = in->u2_seen_pct;\n";
   c += "  x.u1_loop_ma = in->u1_loop_ma;\n  x.h3_ref_cm = in->h3_ref_cm;\n";
   c += "  const ::anfis::runtime::FdiOutput<Scalar> o = StateOf(state)->Step(x);\n";
-  c += "  for (int i = 0; i < 6; ++i) {\n"
-       "    out->x_hat_cm[i] = o.x_hat[i];\n"
-       "    out->observer_status[i] = static_cast<std::uint8_t>(o.observer_status[i]);\n  }\n";
-  c += "  for (int i = 0; i < 3; ++i) {\n"
-       "    for (int m = 0; m < 3; ++m) {\n"
-       "      out->sensor_f_cm[i][m] = o.sensor[i].f[m];\n"
-       "      out->sensor_eta[i][m] = o.sensor[i].eta[m];\n    }\n"
-       "    for (int m = 0; m < 4; ++m) {\n"
-       "      out->mmo_estimate_cm[i][m] = o.mmo_estimate[i][m];\n"
-       "      out->mmo_f_cm[i][m] = o.mmo[i].f[m];\n"
-       "      out->mmo_identified[i][m] = Flag(o.mmo[i].identified[m]);\n    }\n"
-       "    out->x_feedback_cm[i] = o.x_feedback_cm[i];\n  }\n";
-  c += "  out->failed_sensor = static_cast<std::int32_t>(o.failed_sensor);\n";
-  c += "  out->eta_a = o.eta_a;\n  out->detection = o.detection;\n";
-  c += "  out->f_act = Flag(o.f_act);\n  out->mmo_active = Flag(o.mmo_active);\n";
-  c += "  out->loop_lost = Flag(o.loop_lost);\n";
-  c += "  out->candidate = static_cast<std::uint8_t>(o.candidate);\n";
-  c += "  out->alarm = static_cast<std::uint8_t>(o.alarm);\n";
-  c += "  out->reconfigured = Flag(o.reconfigured);\n  out->isolate_cv1 = Flag(o.isolate_cv1);\n";
-  c += "  out->u1_cmd_pct = o.u1_cmd_pct;\n  out->u2_cmd_pct = o.u2_cmd_pct;\n}\n";
+  c += OutputCopy();
+  c += "}\n";
   return c;
 }
 

@@ -622,13 +622,26 @@ TEST_F(EmitterTest, CInterfaceIsSizedFromTheTablesCapacity) {
   // The C interface takes the sizes from the summary, not from the header text.
   EmitSummary longer = fdi;
   longer.capacity.lag = 4;
-  const std::size_t bytes4 =
-      StateBytesBound(sizeof(double), 4, config_.params.mmo_rewind_samples);
+  const std::size_t bytes4 = StateBytesBound(sizeof(double), 4, config_.params.mmo_rewind_samples);
   EXPECT_NE(EmitCInterface(longer, config_, options)[0].contents.find(
                 "#define ANFIS_FDI_STATE_BYTES " + std::to_string(bytes4) + "u"),
             std::string::npos);
 
   EXPECT_THROW(EmitCInterface(EmitSummary{}, config_, options), Error);
+}
+
+// Every output of the runtime field list with a C name is a member of the C struct and copied.
+TEST_F(EmitterTest, CInterfaceListsEveryOutputOfTheFieldList) {
+  const EmitSummary fdi = EmitFdi(set_, config_);
+  const std::vector<EmittedFile> c = EmitCInterface(fdi, config_, EmitOptions{});
+  for (const runtime::FdiOutField& f : runtime::kFdiOutFields) {
+    if (f.c_name == nullptr) continue;
+    SCOPED_TRACE(f.c_name);
+    EXPECT_NE(c[0].contents.find(std::string(" ") + f.c_name), std::string::npos);
+    EXPECT_NE(c[1].contents.find(std::string("out->") + f.c_name), std::string::npos);
+  }
+  EXPECT_NE(c[1].contents.find("out->mmo_f_cm[i][j] = o.mmo[i].f[j];"), std::string::npos)
+      << c[1].contents;
 }
 
 TEST_F(EmitterTest, MissingOrWrongModelsAreClearErrors) {
