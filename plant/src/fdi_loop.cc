@@ -12,30 +12,99 @@ namespace {
 
 using runtime::ActuatorFault;
 
-const char* const kModelLetters[4] = {"A", "B", "C", "U"};
+// What the closed loop knows of one sample besides the FDI's output.
+struct LoopSample {
+  double t_s, u1_seen_pct, u2_pct, y_cm[3], r_h3_cm, h_true_cm[3], u1_loop_ma, cv1_pos_pct;
+  double cv1_fault, spill_cm3;
+};
+
+// One trace column group: a quantity of the loop, or an output field of the FDI (its columns and
+// values from runtime/fdi_fields.h).
+struct TraceEntry {
+  const char* name;  // the loop's column, or nullptr for an FDI field
+  double (*loop)(const LoopSample&);
+  runtime::FdiOut fdi;
+};
+
+using runtime::FdiOut;
+// clang-format off
+const TraceEntry kTrace[] = {
+    {"t_s", [](const LoopSample& s) { return s.t_s; }, FdiOut::kNone},
+    {"u1_pct", [](const LoopSample& s) { return s.u1_seen_pct; }, FdiOut::kNone},
+    {"u2_pct", [](const LoopSample& s) { return s.u2_pct; }, FdiOut::kNone},
+    {"h1_cm", [](const LoopSample& s) { return s.y_cm[0]; }, FdiOut::kNone},
+    {"h2_cm", [](const LoopSample& s) { return s.y_cm[1]; }, FdiOut::kNone},
+    {"h3_cm", [](const LoopSample& s) { return s.y_cm[2]; }, FdiOut::kNone},
+    {"r_h3_cm", [](const LoopSample& s) { return s.r_h3_cm; }, FdiOut::kNone},
+    {"h1_true_cm", [](const LoopSample& s) { return s.h_true_cm[0]; }, FdiOut::kNone},
+    {"h2_true_cm", [](const LoopSample& s) { return s.h_true_cm[1]; }, FdiOut::kNone},
+    {"h3_true_cm", [](const LoopSample& s) { return s.h_true_cm[2]; }, FdiOut::kNone},
+    {nullptr, nullptr, FdiOut::kU1Cmd},
+    {"u1_loop_ma", [](const LoopSample& s) { return s.u1_loop_ma; }, FdiOut::kNone},
+    {"cv1_pos_pct", [](const LoopSample& s) { return s.cv1_pos_pct; }, FdiOut::kNone},
+    {nullptr, nullptr, FdiOut::kXHat},
+    {nullptr, nullptr, FdiOut::kSensorEta},
+    {nullptr, nullptr, FdiOut::kEtaA},
+    {nullptr, nullptr, FdiOut::kDetectionValue},
+    {nullptr, nullptr, FdiOut::kFAct},
+    {nullptr, nullptr, FdiOut::kMmoEstimate},
+    {nullptr, nullptr, FdiOut::kMmoF},
+    {nullptr, nullptr, FdiOut::kLoopLost},
+    {nullptr, nullptr, FdiOut::kCandidate},
+    {nullptr, nullptr, FdiOut::kAlarm},
+    {nullptr, nullptr, FdiOut::kFailedSensor},
+    {nullptr, nullptr, FdiOut::kReconfigured},
+    {"cv1_fault", [](const LoopSample& s) { return s.cv1_fault; }, FdiOut::kNone},
+    {"spill_cm3", [](const LoopSample& s) { return s.spill_cm3; }, FdiOut::kNone},
+};
+// clang-format on
+
+// The column of element (i, j) of an FDI output by its trace pattern (runtime/fdi_fields.h).
+std::string TraceName(const runtime::FdiOutField& f, std::size_t i, std::size_t j) {
+  std::string s;
+  for (const char* c = f.trace; *c != '\0'; ++c) {
+    switch (*c) {
+      case '@':
+        s += runtime::kFdiObserverSlotNames[i];
+        break;
+      case '#':
+        s += std::to_string(i + 1);
+        break;
+      case '$':
+        s += std::to_string(j + 1);
+        break;
+      case '%':
+        s += runtime::kFdiMmoModelLetters[j];
+        break;
+      default:
+        s += *c;
+    }
+  }
+  return s;
+}
+
+// Calls emit(entry, i, j) for every column of the trace, in order: the columns and the rows
+// come from this one walk.
+template <typename Emit>
+void ForEachTraceColumn(Emit&& emit) {
+  for (const TraceEntry& e : kTrace) {
+    if (e.name != nullptr) {
+      emit(e, 0, 0);
+      continue;
+    }
+    const runtime::FdiOutField& f = runtime::FdiOutFieldOf(e.fdi);
+    for (std::size_t i = 0; i < f.dims[0]; ++i) {
+      for (std::size_t j = 0; j < f.dims[1]; ++j) emit(e, i, j);
+    }
+  }
+}
 
 std::vector<std::string> MakeColumns() {
-  std::vector<std::string> c = {
-      "t_s",        "u1_pct",     "u2_pct",     "h1_cm",      "h2_cm",      "h3_cm",      "r_h3_cm",
-      "h1_true_cm", "h2_true_cm", "h3_true_cm", "u1_cmd_pct", "u1_loop_ma", "cv1_pos_pct"};
-  for (const char* x : {"x12", "x13", "x21", "x23", "x31", "x32"})
-    c.push_back(std::string(x) + "_cm");
-  for (int i = 1; i <= 3; ++i) {
-    for (int m = 1; m <= 3; ++m) c.push_back("eta_" + std::to_string(m) + std::to_string(i));
-  }
-  c.push_back("eta_a");
-  c.push_back("detection");
-  c.push_back("f_act");
-  for (int i = 1; i <= 3; ++i) {
-    for (const char* l : kModelLetters) c.push_back("mmo" + std::to_string(i) + "_x_" + l);
-  }
-  for (int i = 1; i <= 3; ++i) {
-    for (const char* l : kModelLetters) c.push_back("mmo" + std::to_string(i) + "_f_" + l);
-  }
-  for (const char* x : {"loop_lost", "candidate", "alarm", "failed_sensor", "reconfigured",
-                        "cv1_fault", "spill_cm3"}) {
-    c.push_back(x);
-  }
+  std::vector<std::string> c;
+  ForEachTraceColumn([&c](const TraceEntry& e, std::size_t i, std::size_t j) {
+    c.push_back(e.name != nullptr ? std::string(e.name)
+                                  : TraceName(runtime::FdiOutFieldOf(e.fdi), i, j));
+  });
   return c;
 }
 
@@ -196,40 +265,21 @@ FdiRunSummary RunFdiScenario(const Scenario& s, LoopFdi* fdi, const FdiRunOption
           std::max(sum.peak_levels_cm[static_cast<std::size_t>(i)], h[static_cast<std::size_t>(i)]);
     }
     if (trace != nullptr && options.keep_trace) {
-      std::vector<double> row = {t,
-                                 u1_seen,
-                                 u2_prev,
-                                 y[0],
-                                 y[1],
-                                 y[2],
-                                 r,
-                                 h[0],
-                                 h[1],
-                                 h[2],
-                                 out.u1_cmd_pct,
-                                 loop_ma,
-                                 sim.cv1_position_pct()};
-      for (double x : out.x_hat) row.push_back(x);
-      for (const auto& d : out.sensor) {
-        for (double e : d.eta) row.push_back(e);
-      }
-      row.push_back(out.eta_a);
-      row.push_back(out.detection);
-      row.push_back(out.f_act ? 1 : 0);
-      for (const auto& m : out.mmo_estimate) {
-        for (double x : m) row.push_back(x);
-      }
-      for (const auto& m : out.mmo) {
-        for (double f : m.f) row.push_back(f);
-      }
-      row.push_back(out.loop_lost ? 1 : 0);
-      row.push_back(static_cast<double>(out.candidate));
-      row.push_back(static_cast<double>(out.alarm));
-      row.push_back(out.failed_sensor);
-      row.push_back(out.reconfigured ? 1 : 0);
-      row.push_back(static_cast<double>(ValveFaultCode(sim.cv1_fault())));
-      row.push_back(sim.ledger().spill_cm3);
-      for (std::size_t c = 0; c < row.size(); ++c) trace->values[c].push_back(row[c]);
+      const LoopSample ls = {t,
+                             u1_seen,
+                             u2_prev,
+                             {y[0], y[1], y[2]},
+                             r,
+                             {h[0], h[1], h[2]},
+                             loop_ma,
+                             sim.cv1_position_pct(),
+                             static_cast<double>(ValveFaultCode(sim.cv1_fault())),
+                             sim.ledger().spill_cm3};
+      std::size_t c = 0;
+      ForEachTraceColumn([&](const TraceEntry& e, std::size_t i, std::size_t j) {
+        trace->values[c++].push_back(e.name != nullptr ? e.loop(ls)
+                                                       : runtime::FdiOutValue(out, e.fdi, i, j));
+      });
     }
     if (k == n) break;
     const Sample sample = sim.Step(out.u1_cmd_pct, out.u2_cmd_pct);

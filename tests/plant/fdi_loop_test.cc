@@ -89,6 +89,32 @@ double FirstNonZero(const Log& trace, const std::string& name) {
 }
 
 // ---- The trace.
+// The columns come from the runtime's output field list (runtime/fdi_fields.h) now; they keep the
+// order they had when they were listed by hand (the reference below is that hand-made list).
+TEST(FdiLoopTest, TraceColumnsKeepTheirOrder) {
+  std::vector<std::string> c = {
+      "t_s",        "u1_pct",     "u2_pct",     "h1_cm",      "h2_cm",      "h3_cm",      "r_h3_cm",
+      "h1_true_cm", "h2_true_cm", "h3_true_cm", "u1_cmd_pct", "u1_loop_ma", "cv1_pos_pct"};
+  for (const char* x : {"x12", "x13", "x21", "x23", "x31", "x32"})
+    c.push_back(std::string(x) + "_cm");
+  for (int i = 1; i <= 3; ++i) {
+    for (int m = 1; m <= 3; ++m) c.push_back("eta_" + std::to_string(m) + std::to_string(i));
+  }
+  c.push_back("eta_a");
+  c.push_back("detection");
+  c.push_back("f_act");
+  for (const char* what : {"_x_", "_f_"}) {
+    for (int i = 1; i <= 3; ++i) {
+      for (const char* l : {"A", "B", "C", "U"}) c.push_back("mmo" + std::to_string(i) + what + l);
+    }
+  }
+  for (const char* x : {"loop_lost", "candidate", "alarm", "failed_sensor", "reconfigured",
+                        "cv1_fault", "spill_cm3"}) {
+    c.push_back(x);
+  }
+  EXPECT_EQ(FdiTraceColumns(), c);
+}
+
 TEST(FdiLoopTest, TraceHasTheDocumentedColumns) {
   const std::vector<std::string>& c = FdiTraceColumns();
   // 13 rig and plant columns, 6 estimates, 9 decision functions, eta_a, detection, f_act,
@@ -112,6 +138,8 @@ TEST(FdiLoopTest, TraceHasTheDocumentedColumns) {
   ASSERT_EQ(trace.rows(), sum.samples + 1);
   EXPECT_EQ(trace.rows(), static_cast<std::size_t>(s.duration_s / s.sim.sample_time_s) + 1);
   EXPECT_EQ(trace.Column("t_s").back(), s.duration_s);
+  // Values sit under their names: the latched alarm in the last row is the run's alarm.
+  EXPECT_EQ(trace.Column("alarm").back(), static_cast<double>(sum.alarm));
   // A rig log of the run: it writes and reads back through the strict CSV reader.
   const Log back = ParseLogCsv(FormatLogCsv(trace), "trace");
   EXPECT_EQ(back.columns, trace.columns);
