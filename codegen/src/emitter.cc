@@ -330,8 +330,8 @@ EmitSummary EmitFdi(const FdiObserverSet& observers, const FdiConfig& config,
   h += "using Capacity = ::anfis::runtime::ObserverCapacity<" + std::to_string(sizes.inputs) +
        ", " + std::to_string(sizes.mfs) + ", " + std::to_string(sizes.rules) + ", " +
        std::to_string(sizes.lag) + ">;\n";
-  h += "inline constexpr std::size_t kRewindSamples = " + std::to_string(out.rewind_samples) +
-       ";\n";
+  h +=
+      "inline constexpr std::size_t kRewindSamples = " + std::to_string(out.rewind_samples) + ";\n";
   h += "using Fdi = ::anfis::runtime::FdiSystem<Scalar, Capacity, kRewindSamples>;\n\n";
   h += "}  // namespace " + options.name_space + "\n\n";
   const std::string& ns = options.name_space;

@@ -11,7 +11,8 @@
 //   path     JSON pointer in models/fdi.json, one '#' per index (i, then j)
 //   member   the member of FdiParameters, indexed by i and j (the emitter prints it)
 //   d0, d1   dimensions (1 for a scalar)
-//   kind     real (T), count (std::uint32_t samples), flag (bool), choice (an enum), slot (observer)
+//   kind     real (T), count (std::uint32_t, samples), flag (bool), choice (an enum), slot
+//            (an observer slot)
 //   lo, hi   the valid range (inclusive unless kFdiLoOpen)
 //   flags    kFdiOptional (the key may be missing: `def`), kFdiDerived (not a key of its own: read
 //            from `path`, written once there by the host), kFdiLoOpen (> lo)
@@ -63,8 +64,9 @@ struct FdiChoices {
   const char* names[2];        // in models/fdi.json
   const char* enumerators[2];  // in C++
 };
-constexpr FdiChoices kFdiDetectionChoices = {
-    "::anfis::runtime::DetectionFunction", {"paper", "tank1_residual"}, {"kPaper", "kTank1Residual"}};
+constexpr FdiChoices kFdiDetectionChoices = {"::anfis::runtime::DetectionFunction",
+                                             {"paper", "tank1_residual"},
+                                             {"kPaper", "kTank1Residual"}};
 constexpr FdiChoices kFdiFuModeChoices = {
     "::anfis::runtime::FuMode", {"paper", "residual"}, {"kPaper", "kResidual"}};
 
@@ -169,9 +171,9 @@ struct FdiParamField {
 };
 
 constexpr FdiParamField kFdiParamFields[kNumFdiParams] = {
-#define ANFIS_FDI_X(id, path, member, d0, d1, kind, lo, hi, flags, def, above, comment)         \
-  {FdiParam::id, path,  #member,      {d0, d1},     FdiFieldKind::kind, double(lo), double(hi), \
-   flags,        def,   FdiParam::above, comment},
+#define ANFIS_FDI_X(id, path, member, d0, d1, kind, lo, hi, flags, def, above, comment)       \
+  {FdiParam::id, path, #member,         {d0, d1}, FdiFieldKind::kind, double(lo), double(hi), \
+   flags,        def,  FdiParam::above, comment},
     ANFIS_FDI_PARAMETER_FIELDS(ANFIS_FDI_X)
 #undef ANFIS_FDI_X
 };

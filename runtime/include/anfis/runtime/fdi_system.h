@@ -172,9 +172,9 @@ constexpr FdiParamCheck Refused(FdiParam id, std::size_t i, std::size_t j, FdiPa
 template <typename T>
 void SetFdiParamValue(FdiParameters<T>* p, FdiParam id, std::size_t i, std::size_t j, double v) {
   switch (id) {
-#define ANFIS_FDI_X(id, path, member, ...)           \
-  case FdiParam::id:                                 \
-    fdi_internal::AssignFromDouble(&p->member, v);   \
+#define ANFIS_FDI_X(id, path, member, ...)         \
+  case FdiParam::id:                               \
+    fdi_internal::AssignFromDouble(&p->member, v); \
     return;
     ANFIS_FDI_PARAMETER_FIELDS(ANFIS_FDI_X)
 #undef ANFIS_FDI_X
@@ -191,11 +191,11 @@ template <typename T>
 FdiParamCheck CheckFdiParameters(const FdiParameters<T>& p,
                                  std::size_t max_rewind = kFdiMaxRewindSamples) {
   using fdi_internal::Refused;
-#define ANFIS_FDI_X(id, path, member, d0, d1, kind, lo, hi, flags, def, above, comment)           \
+#define ANFIS_FDI_X(id, path, member, d0, d1, kind, lo, hi, flags, def, above, comment)            \
   for (std::size_t i = 0; i < (d0); ++i) {                                                         \
     for (std::size_t j = 0; j < (d1); ++j) {                                                       \
-      const FdiParamProblem why = fdi_internal::ValueProblem(p.member, double(lo), double(hi),     \
-                                                             ((flags) & kFdiLoOpen) != 0);         \
+      const FdiParamProblem why =                                                                  \
+          fdi_internal::ValueProblem(p.member, double(lo), double(hi), ((flags)&kFdiLoOpen) != 0); \
       if (why != FdiParamProblem::kOk) return Refused(FdiParam::id, i, j, why);                    \
       if (FdiFieldKind::kind == FdiFieldKind::kSlot) {                                             \
         for (std::size_t k = 0; k < i; ++k) {                                                      \
@@ -276,15 +276,15 @@ double FdiOutValue(const FdiOutput<T>& o, FdiOut id, std::size_t i = 0, std::siz
 template <typename To, typename From>
 FdiOutput<To> ConvertFdiOutput(const FdiOutput<From>& o) {
   FdiOutput<To> r{};
-#define ANFIS_FDI_X(id, member, d0, d1, kind, ...)                   \
-  for (std::size_t i = 0; i < (d0); ++i) {                           \
-    for (std::size_t j = 0; j < (d1); ++j) {                         \
-      if constexpr (FdiOutKind::kind == FdiOutKind::kReal) {         \
-        r.member = static_cast<To>(o.member);                        \
-      } else {                                                       \
-        r.member = o.member;                                         \
-      }                                                              \
-    }                                                                \
+#define ANFIS_FDI_X(id, member, d0, d1, kind, ...)           \
+  for (std::size_t i = 0; i < (d0); ++i) {                   \
+    for (std::size_t j = 0; j < (d1); ++j) {                 \
+      if constexpr (FdiOutKind::kind == FdiOutKind::kReal) { \
+        r.member = static_cast<To>(o.member);                \
+      } else {                                               \
+        r.member = o.member;                                 \
+      }                                                      \
+    }                                                        \
   }
   ANFIS_FDI_OUTPUT_FIELDS(ANFIS_FDI_X)
 #undef ANFIS_FDI_X
@@ -438,9 +438,9 @@ class FdiSystem {
         const int state = ObserverSlotState(params_.mmo_observer[i]);
         // With offset correction x - x_X - offset is compared, i.e. x with x_X + offset.
         const T off = params_.mmo_offset_correction ? mmo_offset_[i] : T(0);
-        out.mmo[i] = ComputeMmoDecision(in.h_cm[state], e[kMmoModelA] + off, e[kMmoModelB] + off,
-                                        e[kMmoModelC] + off, e[kMmoModelU] + off, params_.mmo_thresholds[i],
-                                        params_.fu_mode, params_.exclusive);
+        out.mmo[i] = ComputeMmoDecision(
+            in.h_cm[state], e[kMmoModelA] + off, e[kMmoModelB] + off, e[kMmoModelC] + off,
+            e[kMmoModelU] + off, params_.mmo_thresholds[i], params_.fu_mode, params_.exclusive);
         if (params_.mmo_elimination) {
           for (int m = 0; m < kMmoNumModels; ++m) {
             if (out.mmo[i].b[m]) mmo_rejected_[i][m] = true;
