@@ -889,6 +889,29 @@ TEST(FdiConfig, ValidationAndZeroPersistence) {
   EXPECT_EQ(conf.Step(p.max, true, false), ActuatorFault::kStuckAtMaximum);
 }
 
+// The configs' IsValid() are the field list's rules (fdi_fields.h), the same as the loader's and
+// FdiSystem::Init's: thresholds > 0, persistence >= 1, hold-off <= 2^32 - 2, 1 ... 3 MMOs.
+TEST(FdiConfig, ValidationIsTheFieldListsRules) {
+  EXPECT_FALSE((ActuatorDetectorConfig<double>{0.0, 1, 0}.IsValid()));
+  EXPECT_FALSE((ActuatorDetectorConfig<double>{6000.0, 0, 0}.IsValid()));
+  EXPECT_FALSE((ActuatorDetectorConfig<double>{6000.0, 1, 0xffffffffu}.IsValid()));
+  EXPECT_TRUE((ActuatorDetectorConfig<double>{6000.0, 0xffffffffu, 0xfffffffeu}.IsValid()));
+  SensorAlarmConfig<float> sa;
+  EXPECT_TRUE(sa.IsValid());
+  sa.threshold[2][0] = 0;
+  EXPECT_FALSE(sa.IsValid());
+  sa = SensorAlarmConfig<float>{};
+  sa.hold_off = 0xffffffffu;
+  EXPECT_FALSE(sa.IsValid());
+  EXPECT_FALSE((LiveZeroConfig<double>{4.5, 1}.IsValid()));
+  EXPECT_FALSE((LiveZeroConfig<double>{3.6, 0}.IsValid()));
+  EXPECT_TRUE((LiveZeroConfig<double>{4.0, 1}.IsValid()));
+  EXPECT_FALSE((ConfirmationConfig{1, 0xffffffffu, 3}.IsValid()));
+  EXPECT_FALSE((ConfirmationConfig{1, 0, 0}.IsValid()));
+  EXPECT_FALSE((ConfirmationConfig{1, 0, 4}.IsValid()));
+  EXPECT_TRUE((ConfirmationConfig{1, 0, 1}.IsValid()));
+}
+
 // The FDI system holds these by value, default-constructs them and assigns configured ones.
 static_assert(std::is_trivially_copyable<ActuatorDetector<float>>::value, "plain data");
 static_assert(std::is_trivially_copyable<SensorAlarms<double>>::value, "plain data");

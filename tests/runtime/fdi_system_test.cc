@@ -349,6 +349,60 @@ TEST(FdiSystemInitTest, RefusesInvalidParameters) {
   EXPECT_EQ(InitWith(t, fdi.get()), FdiInitStatus::kOk);
 }
 
+// Values the blocks would otherwise clamp (persistence 0 as 1, a 32-bit hold-off of 2^32 - 1 as
+// 2^32 - 2, required_mmos into 1 ... 3) and values the loader refuses are refused by Init too:
+// one validation (runtime::CheckFdiParameters) for both.
+TEST(FdiSystemInitTest, RefusesWhatTheLoaderRefuses) {
+  struct Case {
+    const char* what;
+    Edit edit;
+    runtime::FdiParam field;
+  };
+  const Case cases[] = {
+      {"sensor persistence 0", [](FdiParameters<double>* p) { p->sensor_alarms.persistence = 0; },
+       runtime::FdiParam::kSensorPersistence},
+      {"actuator persistence 0", [](FdiParameters<double>* p) { p->actuator.persistence = 0; },
+       runtime::FdiParam::kActuatorPersistence},
+      {"live zero persistence 0", [](FdiParameters<double>* p) { p->live_zero.persistence = 0; },
+       runtime::FdiParam::kLiveZeroPersistence},
+      {"confirmation persistence 0",
+       [](FdiParameters<double>* p) { p->confirmation.persistence = 0; },
+       runtime::FdiParam::kConfirmationPersistence},
+      {"sensor hold-off 2^32 - 1",
+       [](FdiParameters<double>* p) { p->sensor_alarms.hold_off = 0xffffffffu; },
+       runtime::FdiParam::kSensorHoldOff},
+      {"actuator hold-off 2^32 - 1",
+       [](FdiParameters<double>* p) { p->actuator.hold_off = 0xffffffffu; },
+       runtime::FdiParam::kActuatorHoldOff},
+      {"confirmation hold-off 2^32 - 1",
+       [](FdiParameters<double>* p) { p->confirmation.hold_off = 0xffffffffu; },
+       runtime::FdiParam::kConfirmationHoldOff},
+      {"no MMO required", [](FdiParameters<double>* p) { p->confirmation.required_mmos = 0; },
+       runtime::FdiParam::kRequiredMmos},
+      {"four MMOs required", [](FdiParameters<double>* p) { p->confirmation.required_mmos = 4; },
+       runtime::FdiParam::kRequiredMmos},
+      {"live zero above 4 mA", [](FdiParameters<double>* p) { p->live_zero.live_zero_ma = 4.5; },
+       runtime::FdiParam::kLiveZeroThreshold},
+      {"onset fraction above 1", [](FdiParameters<double>* p) { p->onset_fraction = 1.5; },
+       runtime::FdiParam::kOnsetFraction},
+      {"C move above 100 %", [](FdiParameters<double>* p) { p->c_min_move_pct = 101; },
+       runtime::FdiParam::kCMinMove},
+      {"u2 held above 100 %", [](FdiParameters<double>* p) { p->u2_held_pct = 101; },
+       runtime::FdiParam::kU2Held},
+      {"u1 max above 100 %", [](FdiParameters<double>* p) { p->u1_control.u_max_pct = 120; },
+       runtime::FdiParam::kU1Max},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    FdiTables<double> t = TheFdi().Tables();
+    c.edit(&t.params);
+    EXPECT_EQ(runtime::CheckFdiParameters(t.params).field, c.field);
+    auto fdi = std::make_unique<HostFdiSystem>();
+    EXPECT_EQ(InitWith(t, fdi.get()), FdiInitStatus::kBadParameters);
+    ExpectInert(fdi.get());
+  }
+}
+
 TEST(FdiSystemInitTest, RefusesNonFiniteStartValues) {
   const FdiTables<double> t = TheFdi().Tables();
   auto fdi = std::make_unique<HostFdiSystem>();
