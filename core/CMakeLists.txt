@@ -4,6 +4,7 @@ anfis_add_library(anfis_core
     src/error.cc
     src/json_cursor.cc
     src/log.cc
+    src/number_format.cc
     src/random.cc
     src/version.cc
   DEPS anfis_runtime nlohmann_json::nlohmann_json)
