@@ -6,6 +6,7 @@
 
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis {
 
@@ -15,12 +16,6 @@ using runtime::MembershipKind;
 using runtime::Partition;
 
 constexpr size_t kStride = runtime::kMembershipParamStride;
-
-std::string FormatDouble(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return nlohmann::ordered_json(v).dump();
-}
 
 bool HasControlCharacter(const std::string& s) {
   for (char c : s) {
@@ -39,11 +34,11 @@ class ProblemFinder {
     if (!problem_) problem_ = ModelProblem{path, what};
   }
   void Finite(const std::string& path, double v) {
-    if (!std::isfinite(v)) Report(path, "must be finite, found " + FormatDouble(v));
+    if (!std::isfinite(v)) Report(path, "must be finite, found " + FormatJsonNumber(v));
   }
   void Positive(const std::string& path, double v) {
     Finite(path, v);
-    if (std::isfinite(v) && !(v > 0)) Report(path, "must be > 0, found " + FormatDouble(v));
+    if (std::isfinite(v) && !(v > 0)) Report(path, "must be > 0, found " + FormatJsonNumber(v));
   }
   void Name(const std::string& path, const std::string& s) {
     if (s.empty()) Report(path, "must not be empty");
@@ -56,7 +51,7 @@ class ProblemFinder {
         Positive(path + "/sigma", p[runtime::kMfWidth]);
         if (p[runtime::kMfShape] != 0.0) {
           Report(path, "a Gaussian has no shape parameter; its slot must be 0, found " +
-                           FormatDouble(p[runtime::kMfShape]));
+                           FormatJsonNumber(p[runtime::kMfShape]));
         }
         return;
       case MembershipKind::kGeneralizedBell:
@@ -222,7 +217,7 @@ void RunForward(const AnfisModel& model, const std::vector<double>& x,
   for (size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) {
       throw Error(where, "input " + std::to_string(i) + " (" + model.inputs()[i].name +
-                             ") is not finite: " + FormatDouble(x[i]));
+                             ") is not finite: " + FormatJsonNumber(x[i]));
     }
   }
   const runtime::SugenoView<double> view = model.View();
@@ -265,8 +260,8 @@ std::optional<ModelProblem> AnfisModel::FindProblem() const {
   if (observer) {
     f.Positive("/sample_time_s", sample_time_s_);
   } else if (sample_time_s_ != 0.0) {
-    f.Report("/sample_time_s",
-             "a static model has no sample time; must be 0, found " + FormatDouble(sample_time_s_));
+    f.Report("/sample_time_s", "a static model has no sample time; must be 0, found " +
+                                   FormatJsonNumber(sample_time_s_));
   }
   if (partition_ != Partition::kGrid && partition_ != Partition::kScatter) {
     f.Report("/partition", "unknown partition");

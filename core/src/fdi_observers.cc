@@ -5,6 +5,7 @@
 
 #include "anfis/core/error.h"
 #include "anfis/core/model_json.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis {
 
@@ -88,9 +89,9 @@ FdiObserverSet FdiObserverSet::FromModels(std::array<AnfisModel, 6> models,
                                          kLevelNames[state] + ", found \"" + m.output() + "\"");
     }
     if (std::fabs(m.sample_time_s() - sample_time_s) > 1e-9 * sample_time_s) {
-      throw Error(src + ": /sample_time_s", "is " + std::to_string(m.sample_time_s()) +
+      throw Error(src + ": /sample_time_s", "is " + FormatFixedPrintf(m.sample_time_s(), 6) +
                                                 " s, the FDI runs at " +
-                                                std::to_string(sample_time_s) + " s");
+                                                FormatFixedPrintf(sample_time_s, 6) + " s");
     }
     CheckFits<HostFdiCapacity>(m, src);
     auto regs = std::make_unique<std::vector<runtime::ObserverRegressorRef>>();

@@ -6,19 +6,13 @@
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis {
 
 namespace {
 
 const char* TypeName(const nlohmann::json& v) { return v.type_name(); }
-
-std::string FormatNumber(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 // nlohmann::json reports a number literal that overflows a double (1e999) as out_of_range 406,
 // with neither a position nor a path, so this SAX pass runs only after such a failure and finds the
@@ -184,20 +178,21 @@ double JsonCursor::Number() const {
 double JsonCursor::NumberInRange(double lo, double hi) const {
   const double v = Number();
   if (!(v >= lo && v <= hi)) {
-    Fail(FormatNumber(v) + " is outside [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
+    Fail(FormatMaxDigits(v) + " is outside [" + FormatMaxDigits(lo) + ", " + FormatMaxDigits(hi) +
+         "]");
   }
   return v;
 }
 
 double JsonCursor::PositiveNumber() const {
   const double v = Number();
-  if (!(v > 0)) Fail("must be > 0, found " + FormatNumber(v));
+  if (!(v > 0)) Fail("must be > 0, found " + FormatMaxDigits(v));
   return v;
 }
 
 double JsonCursor::NonNegativeNumber() const {
   const double v = Number();
-  if (!(v >= 0)) Fail("must be >= 0, found " + FormatNumber(v));
+  if (!(v >= 0)) Fail("must be >= 0, found " + FormatMaxDigits(v));
   return v;
 }
 

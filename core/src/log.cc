@@ -1,12 +1,11 @@
 #include "anfis/core/log.h"
 
-#include <charconv>
 #include <cmath>
 #include <string_view>
-#include <system_error>
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 #include "text_cells.h"
 
 namespace anfis {
@@ -22,7 +21,6 @@ namespace {
 using internal::Cell;
 using internal::ColumnLabel;
 using internal::IsBlankChar;
-using internal::Quoted;
 using internal::Where;
 
 // Why a column name cannot be written to (and read back from) a header, or "".
@@ -38,20 +36,6 @@ std::string ColumnNameProblem(const std::string& name) {
   }
   if (name.front() == '#') return "column name \"" + name + "\" starts with '#'";
   return "";
-}
-
-// Shortest text that reads back to the same double, or fixed decimals (locale independent).
-std::string FormatDouble(double v, int decimals) {
-  char buf[400];  // fixed notation of DBL_MAX needs 309 digits, plus up to 17 decimals
-  const std::to_chars_result r =
-      decimals < 0 ? std::to_chars(buf, buf + sizeof buf, v)
-                   : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-  if (r.ec != std::errc()) throw Error("log", "cannot format a number");
-  std::string s(buf, r.ptr);
-  if (decimals >= 0 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) {
-    s.erase(0, 1);  // a value that rounds to zero is written 0.000, never -0.000
-  }
-  return s;
 }
 
 // A finite double, or false with *why set (internal::ParseNumber).
@@ -243,7 +227,7 @@ Log ParseLogCsv(const std::string& text, const std::string& source, const LogRea
     } else {
       if (!(t[k] > t[k - 1])) {
         throw Error(where_t, "time " + std::string(cells[0].text) + " s in column 1 \"t_s\" " +
-                                 "does not increase (previous row: " + FormatDouble(t[k - 1], -1) +
+                                 "does not increase (previous row: " + FormatShortest(t[k - 1]) +
                                  " s)");
       }
       if (k == 1) dt0 = t[1] - t[0];
@@ -251,9 +235,9 @@ Log ParseLogCsv(const std::string& text, const std::string& source, const LogRea
       if (!options.allow_irregular_time &&
           std::fabs(t[k] - expected) > options.time_step_tolerance * dt0) {
         throw Error(where_t, "irregular time in column 1 \"t_s\": " + std::string(cells[0].text) +
-                                 " s, expected " + FormatDouble(expected, -1) +
+                                 " s, expected " + FormatShortest(expected) +
                                  " s (the first two rows set the " + "sample time " +
-                                 FormatDouble(dt0, -1) + " s)");
+                                 FormatShortest(dt0) + " s)");
       }
     }
   }
@@ -287,7 +271,8 @@ std::string FormatLogCsv(const Log& log, const LogWriteOptions& options) {
   for (size_t r = 0; r < rows; ++r) {
     for (size_t c = 0; c < log.columns.size(); ++c) {
       if (c) out += ',';
-      out += FormatDouble(log.values[c][r], options.decimals);
+      out += (options.decimals < 0 ? FormatShortest(log.values[c][r])
+                                   : FormatFixed(log.values[c][r], options.decimals));
     }
     out += '\n';
   }

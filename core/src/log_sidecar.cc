@@ -1,12 +1,12 @@
 #include "anfis/core/log_sidecar.h"
 
 #include <cmath>
-#include <sstream>
 #include <utility>
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/version.h"
 
 namespace anfis {
@@ -181,11 +181,9 @@ void CheckSidecarAgreesWithLog(const LogSidecar& sidecar, const std::string& sid
   if (log.rows() >= 2) {
     const double dt = log.SampleTime();
     if (!(std::fabs(sidecar.sample_time_s - dt) <= time_step_tolerance * dt)) {
-      std::ostringstream what;
-      what.precision(17);
-      what << "sample time " << sidecar.sample_time_s << " s disagrees with the log's time step "
-           << dt << " s";
-      fail("/sample_time_s", what.str());
+      fail("/sample_time_s", "sample time " + FormatMaxDigits(sidecar.sample_time_s) +
+                                 " s disagrees with the log's time step " + FormatMaxDigits(dt) +
+                                 " s");
     }
   }
   for (const auto& item : sidecar.units) {

@@ -1,29 +1,20 @@
 #include "anfis/core/observer_data.h"
 
-#include <charconv>
 #include <cmath>
-#include <system_error>
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis {
 
 namespace {
 
-std::string Quoted(const std::string& s) { return "\"" + s + "\""; }
-
 std::string ColumnList(const Log& log) {
   std::string list;
   for (size_t c = 0; c < log.columns.size(); ++c) list += (c ? ", " : "") + log.columns[c];
   return list;
-}
-
-std::string FormatTime(double t) {
-  char buf[64];
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, t);
-  return r.ec == std::errc() ? std::string(buf, r.ptr) : std::string("?");
 }
 
 // A regressor signal must be a plausible column name: what log.h accepts in a header.
@@ -255,8 +246,8 @@ SeriesParallelData MakeSeriesParallelData(const std::string& output,
     if (out.segments.empty()) {
       out.sample_time_s = log.SampleTime();
     } else if (std::fabs(log.SampleTime() - out.sample_time_s) > 1e-6 * out.sample_time_s) {
-      throw Error(l.source, "sample time " + FormatTime(log.SampleTime()) + " s differs from " +
-                                FormatTime(out.sample_time_s) + " s of " +
+      throw Error(l.source, "sample time " + FormatShortest(log.SampleTime()) + " s differs from " +
+                                FormatShortest(out.sample_time_s) + " s of " +
                                 out.segments.front().source);
     }
     const std::vector<double>* time = log.values.empty() ? nullptr : &log.values[0];
@@ -268,7 +259,7 @@ SeriesParallelData MakeSeriesParallelData(const std::string& output,
       if (!std::isfinite(col[row])) {
         std::string when;
         if (time != nullptr && row < time->size())
-          when = " (t = " + FormatTime((*time)[row]) + " s)";
+          when = " (t = " + FormatShortest((*time)[row]) + " s)";
         throw Error(l.source, "row " + std::to_string(row + 1) + when + " of column " +
                                   Quoted(name) + " is not finite");
       }

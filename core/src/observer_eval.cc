@@ -1,10 +1,10 @@
 #include "anfis/core/observer_eval.h"
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/observer_data.h"
 #include "anfis/runtime/sugeno.h"
 
@@ -14,14 +14,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string Quoted(const std::string& s) { return "\"" + s + "\""; }
-
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 std::string ColumnList(const Log& log) {
   std::string list;
@@ -76,16 +68,18 @@ std::string ObserverEvalResult::BriefReport() const {
   std::string s = "observer " + model_name + ": " + std::to_string(num_evaluated) +
                   " samples from row " + std::to_string(first_row) + ", reference " +
                   reference_column + "\n";
-  s += "  one-step RMSE " + Num(one_step_rmse) + " cm, max |error| " + Num(one_step_max_abs_error) +
-       " cm" + (one_step_failed ? " (a forward pass failed)" : "") + "\n";
+  s += "  one-step RMSE " + FormatSignificant(one_step_rmse, 6) + " cm, max |error| " +
+       FormatSignificant(one_step_max_abs_error, 6) + " cm" +
+       (one_step_failed ? " (a forward pass failed)" : "") + "\n";
   if (diverged) {
     s += "  free run DIVERGED at row " + std::to_string(divergence_row) +
-         " (t = " + Num(divergence_time_s) + " s): " + divergence_reason + "\n";
-    s += "  free-run RMSE before the divergence " + Num(free_run_rmse_before_divergence) +
-         " cm over " + std::to_string(free_run_samples_before_divergence) + " samples\n";
+         " (t = " + FormatSignificant(divergence_time_s, 6) + " s): " + divergence_reason + "\n";
+    s += "  free-run RMSE before the divergence " +
+         FormatSignificant(free_run_rmse_before_divergence, 6) + " cm over " +
+         std::to_string(free_run_samples_before_divergence) + " samples\n";
   } else {
-    s += "  free-run RMSE " + Num(free_run_rmse) + " cm, max |error| " +
-         Num(free_run_max_abs_error) + " cm, no divergence\n";
+    s += "  free-run RMSE " + FormatSignificant(free_run_rmse, 6) + " cm, max |error| " +
+         FormatSignificant(free_run_max_abs_error, 6) + " cm, no divergence\n";
   }
   return s;
 }
@@ -179,8 +173,9 @@ ObserverEvalResult EvaluateObserver(const AnfisModel& model, const Log& log,
       result.divergence_row = k;
       result.divergence_time_s = time != nullptr && k < time->size() ? (*time)[k] : 0.0;
       result.divergence_reason =
-          ok ? "estimate " + Num(y) + " cm is outside [" + Num(options.band_min_cm) + ", " +
-                   Num(options.band_max_cm) + "] cm"
+          ok ? "estimate " + FormatSignificant(y, 6) + " cm is outside [" +
+                   FormatSignificant(options.band_min_cm, 6) + ", " +
+                   FormatSignificant(options.band_max_cm, 6) + "] cm"
              : std::string("the forward pass failed: ") + runtime::SugenoStatusString(status);
       break;
     }
@@ -195,7 +190,8 @@ ObserverEvalResult EvaluateObserver(const AnfisModel& model, const Log& log,
 }
 
 std::string StaticEvalResult::BriefReport() const {
-  std::string s = "RMSE " + Num(rmse) + ", max |error| " + Num(max_abs_error) + " over " +
+  std::string s = "RMSE " + FormatSignificant(rmse, 6) + ", max |error| " +
+                  FormatSignificant(max_abs_error, 6) + " over " +
                   std::to_string(prediction.size()) + " rows";
   if (failed) s += " (the forward pass failed at row " + std::to_string(failed_row + 1) + ")";
   return s + "\n";

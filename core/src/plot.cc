@@ -11,7 +11,6 @@
 #include <atomic>
 #include <cctype>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +20,7 @@
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 #include "anfis/runtime/membership.h"
 
 extern char** environ;
@@ -36,14 +36,6 @@ constexpr size_t kNumColours = sizeof(kColours) / sizeof(kColours[0]);
 constexpr size_t kMaxKeyEntries = 12;
 // Height of the band above the panels that holds the overall title, in pixels.
 constexpr int kTitleBandPx = 40;
-
-// Shortest text that reads back to the same double, independent of the C locale.
-std::string Num(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  ANFIS_CHECK(result.ec == std::errc()) << "cannot format a number";
-  return std::string(buffer, result.ptr);
-}
 
 // A gnuplot single-quoted string: no escapes are interpreted inside, '' is one quote. Control
 // characters would end the command, so they become blanks.
@@ -273,12 +265,12 @@ PlotScript MembershipPlotScript(const AnfisModel& model, const PlotOptions& opti
       // The end point exactly, not lo + (hi - lo) * 1 rounded.
       const double x = k + 1 == options.mf_samples ? hi : lo + (hi - lo) * t;
       const double z = (x - model.offset(i)) / model.scale(i);
-      s += Num(x);
+      s += FormatShortest(x);
       for (size_t j = 0; j < m; ++j) {
         double log_mu = 0.0;
         ANFIS_CHECK(runtime::LogMembership(kinds[j], params[j].data(), z, &log_mu))
             << "unknown MF kind";
-        s += " " + Num(std::exp(log_mu));
+        s += " " + FormatShortest(std::exp(log_mu));
       }
       s += "\n";
     }
@@ -295,12 +287,13 @@ PlotScript MembershipPlotScript(const AnfisModel& model, const PlotOptions& opti
     std::string panel = "input " + std::to_string(i + 1) + ": " + input.name + "  (" +
                         std::to_string(m) + (m == 1 ? " MF" : " MFs");
     if (model.offset(i) != 0.0 || model.scale(i) != 1.0) {
-      panel += ", z = (x - " + Num(model.offset(i)) + ") / " + Num(model.scale(i));
+      panel +=
+          ", z = (x - " + FormatShortest(model.offset(i)) + ") / " + FormatShortest(model.scale(i));
     }
     panel += ")";
     s += "set title " + Quote(panel) + "\n";
     s += "set xlabel " + Quote(AxisLabel(input.name)) + "\n";
-    s += "set xrange [" + Num(lo) + ":" + Num(hi) + "]\n";
+    s += "set xrange [" + FormatShortest(lo) + ":" + FormatShortest(hi) + "]\n";
     // The right margin is kept without a key too, so that all panels are equally wide.
     s += "set rmargin 14\n";
     s += m <= kMaxKeyEntries
@@ -354,8 +347,8 @@ PlotScript TracePlotScript(const Log& log, const std::vector<TracePanel>& panels
   for (const std::string& c : columns) s += " " + c;
   s += "\n";
   for (size_t r = 0; r < log.rows(); ++r) {
-    s += Num(t[r]);
-    for (const auto* column : data) s += " " + Num((*column)[r]);
+    s += FormatShortest(t[r]);
+    for (const auto* column : data) s += " " + FormatShortest((*column)[r]);
     s += "\n";
   }
   s += "EOD\n";
@@ -368,7 +361,7 @@ PlotScript TracePlotScript(const Log& log, const std::vector<TracePanel>& panels
   s += "set bmargin 3.5\n";
   // Above the graph, not over the curves: a trace has no empty corner to put a key in.
   s += "set key outside top right horizontal samplen 2 width 1\n";
-  s += "set xrange [" + Num(t.front()) + ":" + Num(t.back()) + "]\n";
+  s += "set xrange [" + FormatShortest(t.front()) + ":" + FormatShortest(t.back()) + "]\n";
   s += "set offsets 0, 0, graph 0.05, graph 0.05\n";
   for (size_t p = 0; p < panels.size(); ++p) {
     const TracePanel& panel = panels[p];

@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -90,21 +89,6 @@ std::string FormatDuration(double seconds) {
     std::snprintf(buffer, sizeof buffer, "%lld h %02lld min", minutes / 60, minutes % 60);
   }
   return buffer;
-}
-
-std::string FormatFixed(double value, int decimals) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  ANFIS_CHECK(decimals >= 0 && decimals <= 17) << "decimals " << decimals << " not in 0..17";
-  // The widest fixed form of a double: 309 integer digits, sign, point and 17 decimals.
-  char buffer[352];
-  const auto result =
-      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals);
-  ANFIS_CHECK(result.ec == std::errc()) << "cannot format " << value;
-  std::string text(buffer, result.ptr);
-  // "-0.0000" reads as a sign that is not there.
-  if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
-  return text;
 }
 
 std::string TrainingDetail(double train_rmse, double check_rmse) {

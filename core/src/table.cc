@@ -1,12 +1,11 @@
 #include "anfis/core/table.h"
 
-#include <charconv>
 #include <cmath>
 #include <string_view>
-#include <system_error>
 
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 #include "text_cells.h"
 
 namespace anfis {
@@ -18,7 +17,6 @@ using internal::ColumnLabel;
 using internal::IsBlankChar;
 using internal::NumberStatus;
 using internal::ParseNumber;
-using internal::Quoted;
 using internal::Where;
 
 void SplitBlanks(std::string_view line, std::vector<Cell>* cells) {
@@ -49,13 +47,6 @@ std::string NameProblem(const std::string& name) {
   if (name.front() == '#') return "column name " + Quoted(name) + " starts with '#'";
   if (LooksNumeric(name)) return "column name " + Quoted(name) + " is a number";
   return "";
-}
-
-std::string FormatShortest(double v) {
-  char buf[64];
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
-  if (r.ec != std::errc()) throw Error("table", "cannot format a number");
-  return std::string(buf, r.ptr);
 }
 
 }  // namespace

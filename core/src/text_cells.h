@@ -9,6 +9,8 @@
 #include <system_error>
 #include <vector>
 
+#include "anfis/core/number_format.h"
+
 namespace anfis::internal {
 
 inline bool IsBlankChar(char c) { return c == ' ' || c == '\t' || c == '\r'; }
@@ -17,8 +19,6 @@ inline bool IsBlankChar(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 inline std::string Where(const std::string& source, size_t line, size_t column) {
   return source + ":" + std::to_string(line) + ":" + std::to_string(column);
 }
-
-inline std::string Quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
 
 struct Cell {
   std::string_view text;  // without surrounding blanks

@@ -1,19 +1,18 @@
 #include "anfis/core/imex/fis_format.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <set>
 #include <string_view>
-#include <system_error>
 #include <utility>
 
 #include "../text_cells.h"
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
 #include "anfis/core/imex/static_model.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/version.h"
 
 namespace anfis::imex {
@@ -25,18 +24,9 @@ using runtime::Partition;
 
 // ----------------------------------------------------------------------------------- writing
 
-// "%.17g" without the C locale's decimal separator.
-std::string FormatDouble(double v) {
-  char buf[64];
-  const std::to_chars_result r =
-      std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
-  if (r.ec != std::errc()) throw Error("fis", "cannot format a number");
-  return std::string(buf, r.ptr);
-}
-
 std::string Vector(const std::vector<double>& values) {
   std::string s = "[";
-  for (size_t i = 0; i < values.size(); ++i) s += (i ? " " : "") + FormatDouble(values[i]);
+  for (size_t i = 0; i < values.size(); ++i) s += (i ? " " : "") + FormatMaxDigits(values[i]);
   return s + "]";
 }
 
@@ -364,7 +354,7 @@ void ExpectParamCount(const MfSpec& mf, size_t count, const std::string& order,
 }
 
 void ExpectPositive(double v, const std::string& what, const std::string& where) {
-  if (!(v > 0.0)) throw Error(where, what + " must be > 0, found " + FormatDouble(v));
+  if (!(v > 0.0)) throw Error(where, what + " must be > 0, found " + FormatMaxDigits(v));
 }
 
 MembershipFunction InputMf(const MfSpec& mf, const std::string& where) {

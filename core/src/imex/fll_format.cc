@@ -12,6 +12,7 @@
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
 #include "anfis/core/imex/static_model.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/version.h"
 #include "anfis/runtime/sugeno.h"
 
@@ -39,12 +40,6 @@ bool IsHedge(const std::string& s) {
 bool IsNameChar(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
          c == '.';
-}
-
-std::string Num(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
 }
 
 std::string Trim(const std::string& s) {
@@ -107,9 +102,10 @@ std::string Count(size_t k, const std::string& noun) {
 std::string MfTerm(const MembershipFunction& mf, size_t j) {
   const std::string name = "term: mf" + std::to_string(j + 1);
   if (mf.kind == MembershipKind::kGaussian) {
-    return name + " Gaussian " + Num(mf.centre) + " " + Num(mf.width);
+    return name + " Gaussian " + FormatMaxDigits(mf.centre) + " " + FormatMaxDigits(mf.width);
   }
-  return name + " Bell " + Num(mf.centre) + " " + Num(mf.width) + " " + Num(mf.shape);
+  return name + " Bell " + FormatMaxDigits(mf.centre) + " " + FormatMaxDigits(mf.width) + " " +
+         FormatMaxDigits(mf.shape);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -289,7 +285,8 @@ class FllReader {
       const size_t count = type == "Gaussian" ? 2 : 3;
       // A height other than 1 scales the rule's firing strength like a rule weight.
       if (p.size() == count + 1 && p.back() != 1.0) {
-        Fail(no, "term", what + " has height " + Num(p.back()) + "; only height 1 is supported");
+        Fail(no, "term",
+             what + " has height " + FormatMaxDigits(p.back()) + "; only height 1 is supported");
       }
       if (p.size() != count && p.size() != count + 1) {
         Fail(no, "term",
@@ -297,9 +294,10 @@ class FllReader {
                  (count == 2 ? "mean standardDeviation" : "center width slope") + "), found " +
                  std::to_string(p.size()));
       }
-      if (!(p[1] > 0)) Fail(no, "term", what + ": the width must be > 0, found " + Num(p[1]));
+      if (!(p[1] > 0))
+        Fail(no, "term", what + ": the width must be > 0, found " + FormatMaxDigits(p[1]));
       if (count == 3 && !(p[2] > 0)) {
-        Fail(no, "term", what + ": the slope must be > 0, found " + Num(p[2]));
+        Fail(no, "term", what + ": the slope must be > 0, found " + FormatMaxDigits(p[2]));
       }
       term.mf = count == 2 ? MembershipFunction::Gaussian(p[0], p[1])
                            : MembershipFunction::Bell(p[1], p[2], p[0]);
@@ -641,13 +639,14 @@ FllExport WriteFll(const AnfisModel& model, const ExportOptions& options) {
   for (size_t i = 0; i < n; ++i) {
     t += "InputVariable: " + names[i] + "\n";
     t += "  enabled: true\n";
-    t += "  range: " + Num(ranges[i].first) + " " + Num(ranges[i].second) + "\n";
+    t += "  range: " + FormatMaxDigits(ranges[i].first) + " " + FormatMaxDigits(ranges[i].second) +
+         "\n";
     t += "  lock-range: false\n";
     for (size_t j = 0; j < m.mf_count(i); ++j) t += "  " + MfTerm(m.mf(i, j), j) + "\n";
   }
   t += "OutputVariable: " + names[n] + "\n";
   t += "  enabled: true\n";
-  t += "  range: " + Num(y_range.first) + " " + Num(y_range.second) + "\n";
+  t += "  range: " + FormatMaxDigits(y_range.first) + " " + FormatMaxDigits(y_range.second) + "\n";
   t += "  lock-range: false\n";
   t += "  aggregation: none\n";
   t += "  defuzzifier: WeightedAverage TakagiSugeno\n";
@@ -655,8 +654,8 @@ FllExport WriteFll(const AnfisModel& model, const ExportOptions& options) {
   t += "  lock-previous: false\n";
   for (size_t r = 0; r < m.num_rules(); ++r) {
     t += "  term: r" + std::to_string(r + 1) + " Linear";
-    for (size_t i = 0; i < n; ++i) t += " " + Num(m.coefficient(r, i));
-    t += " " + Num(m.constant(r)) + "\n";
+    for (size_t i = 0; i < n; ++i) t += " " + FormatMaxDigits(m.coefficient(r, i));
+    t += " " + FormatMaxDigits(m.constant(r)) + "\n";
   }
   t += "RuleBlock: rules\n";
   t += "  enabled: true\n";

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis::imex {
 
@@ -51,9 +51,8 @@ StaticModel ToStaticModel(const AnfisModel& model) {
     }
     out.dropped.push_back("observer structure: the inputs are the regressors " + regressors +
                           " (signal lags and the recurrent self input are not represented)");
-    char sample_time[32];
-    std::snprintf(sample_time, sizeof sample_time, "%g", model.sample_time_s());
-    out.dropped.push_back(std::string("observer sample time ") + sample_time + " s");
+    out.dropped.push_back("observer sample time " + FormatSignificant(model.sample_time_s(), 6) +
+                          " s");
     m.set_kind(ModelKind::kStatic);
     m.set_sample_time_s(0.0);
   }

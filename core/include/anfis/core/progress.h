@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include "anfis/core/number_format.h"  // FormatFixed of the summary tables
+
 namespace anfis {
 
 enum class ProgressMode {
@@ -70,10 +72,6 @@ std::optional<double> EstimateRemainingSeconds(double elapsed_s, size_t done, si
 // A short duration: "0.4 s", "3.2 s" below 10 s, "24 s" below 60 s, "4 min 05 s" below an hour,
 // "2 h 07 min" beyond. Negative or non-finite input prints as "--".
 std::string FormatDuration(double seconds);
-
-// value with `decimals` digits after the point, independent of the C locale; "nan", "inf",
-// "-inf" for non-finite values.
-std::string FormatFixed(double value, int decimals);
 
 class ProgressReporter {
  public:
