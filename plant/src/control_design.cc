@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis::plant {
 
@@ -42,14 +42,15 @@ bool ConjugatePairs(const std::vector<std::complex<double>>& poles) {
 }
 
 std::string PoleList(const Eigen::Vector4cd& p) {
-  std::ostringstream s;
-  s.precision(6);
+  std::string s;
   for (int i = 0; i < 4; ++i) {
-    if (i) s << ", ";
-    s << p[i].real();
-    if (p[i].imag() != 0) s << (p[i].imag() > 0 ? "+" : "-") << std::fabs(p[i].imag()) << "i";
+    if (i) s += ", ";
+    s += FormatSignificant(p[i].real(), 6);
+    if (p[i].imag() != 0) {
+      s += (p[i].imag() > 0 ? "+" : "-") + FormatSignificant(std::fabs(p[i].imag()), 6) + "i";
+    }
   }
-  return s.str();
+  return s;
 }
 
 }  // namespace
@@ -108,11 +109,11 @@ Eigen::RowVectorXd PlacePoles(const Eigen::MatrixXd& a, const Eigen::VectorXd& b
   const double cond = sv[n - 1] > 0 ? sv[0] / sv[n - 1] : std::numeric_limits<double>::infinity();
   if (controllability_condition) *controllability_condition = cond;
   if (!(cond <= kMaxControllabilityCondition)) {
-    std::ostringstream s;
-    s << "the pair is not controllable: the equilibrated controllability matrix has condition "
-         "number "
-      << cond << " (limit " << kMaxControllabilityCondition << ")";
-    throw Error("pole placement", s.str());
+    throw Error("pole placement",
+                "the pair is not controllable: the equilibrated controllability matrix has "
+                "condition number " +
+                    FormatSignificant(cond, 6) + " (limit " +
+                    FormatSignificant(kMaxControllabilityCondition, 6) + ")");
   }
 
   // Ackermann: K = e_n^T Wc^-1 phi(a), phi the desired characteristic polynomial.
@@ -227,15 +228,15 @@ Eigen::Vector4cd SortedEigenvalues(const Eigen::Matrix4d& m) { return Sorted<4>(
 Eigen::Vector3cd SortedEigenvalues(const Eigen::Matrix3d& m) { return Sorted<3>(m); }
 
 std::string ControlDesignSummary::BriefReport() const {
-  std::ostringstream s;
-  s.precision(6);
-  s << ToString(input) << " loop, " << (discrete ? "discrete" : "continuous") << " design";
-  if (discrete) s << " (Ts = " << sample_time_s << " s)";
-  s << ": K = [" << gains.k[0] << ", " << gains.k[1] << ", " << gains.k[2]
-    << "] %/cm, K_I = " << gains.k_i << " %/(cm.s); closed-loop poles "
-    << (discrete ? "(z) " : "(1/s) ") << PoleList(achieved_poles) << "; max pole error "
-    << max_pole_error << "; controllability condition " << controllability_condition;
-  return s.str();
+  const auto g = [](double v) { return FormatSignificant(v, 6); };
+  std::string s =
+      std::string(ToString(input)) + " loop, " + (discrete ? "discrete" : "continuous") + " design";
+  if (discrete) s += " (Ts = " + g(sample_time_s) + " s)";
+  s += ": K = [" + g(gains.k[0]) + ", " + g(gains.k[1]) + ", " + g(gains.k[2]) +
+       "] %/cm, K_I = " + g(gains.k_i) + " %/(cm.s); closed-loop poles " +
+       (discrete ? "(z) " : "(1/s) ") + PoleList(achieved_poles) + "; max pole error " +
+       g(max_pole_error) + "; controllability condition " + g(controllability_condition);
+  return s;
 }
 
 runtime::StateFeedbackGains<double> DesignStateFeedback(const LinearModel& model,

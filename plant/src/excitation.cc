@@ -6,6 +6,7 @@
 
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
+#include "anfis/core/number_format.h"
 #include "anfis/plant/simulator.h"
 
 namespace anfis::plant {
@@ -26,17 +27,7 @@ long long ResolutionSteps(double resolution_pct) {
   return resolution_pct > 0 ? std::llround(100.0 / resolution_pct) : 0;
 }
 
-std::string Percent(double fraction) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f %%", 100.0 * fraction);
-  return buf;
-}
-
-std::string Fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
+std::string Percent(double fraction) { return FormatFixedPrintf(100.0 * fraction, 1) + " %"; }
 
 }  // namespace
 
@@ -191,14 +182,14 @@ ExcitationOptions ParseExcitationOptions(const JsonCursor& j) {
 
 std::string ExcitationSummary::BriefReport() const {
   std::string r = "excitation: " + std::to_string(samples) + " samples over " +
-                  Fixed(duration_s / 3600.0, 2) + " h\n";
+                  FormatFixedPrintf(duration_s / 3600.0, 2) + " h\n";
   r += "  u1 = 0 %: " + Percent(u1_zero_fraction) +
        " of the time, u1 = 100 %: " + Percent(u1_full_fraction) +
        "; u2 = 0 %: " + Percent(u2_zero_fraction) + ", u2 >= 50 %: " + Percent(u2_high_fraction) +
        "\n";
   for (int i = 0; i < 3; ++i) {
-    r += "  h" + std::to_string(i + 1) + ": " + Fixed(level_min_cm[i], 2) + " .. " +
-         Fixed(level_max_cm[i], 2) + " cm, per 10 cm band:";
+    r += "  h" + std::to_string(i + 1) + ": " + FormatFixedPrintf(level_min_cm[i], 2) + " .. " +
+         FormatFixedPrintf(level_max_cm[i], 2) + " cm, per 10 cm band:";
     for (double f : level_band_fraction[i]) r += " " + Percent(f);
     r += "\n";
   }
@@ -207,9 +198,11 @@ std::string ExcitationSummary::BriefReport() const {
     hold_lo = *std::min_element(hold_times_s.begin(), hold_times_s.end());
     hold_hi = *std::max_element(hold_times_s.begin(), hold_times_s.end());
   }
-  r += "  holds: " + std::to_string(hold_times_s.size()) + " drawn, " + Fixed(hold_lo, 0) + " .. " +
-       Fixed(hold_hi, 0) + " s; guards: " + std::to_string(high_guard_activations) + " high, " +
-       std::to_string(low_guard_activations) + " low; spill " + Fixed(spill_cm3, 3) + " cm^3\n";
+  r += "  holds: " + std::to_string(hold_times_s.size()) + " drawn, " +
+       FormatFixedPrintf(hold_lo, 0) + " .. " + FormatFixedPrintf(hold_hi, 0) +
+       " s; guards: " + std::to_string(high_guard_activations) + " high, " +
+       std::to_string(low_guard_activations) + " low; spill " + FormatFixedPrintf(spill_cm3, 3) +
+       " cm^3\n";
   return r;
 }
 
@@ -411,12 +404,10 @@ Log GenerateExcitationLog(const PlantParameters& params, const ExcitationOptions
 
 LogSidecar MakeExcitationSidecar(const PlantParameters& params, const ExcitationOptions& options,
                                  const Log& log) {
-  char description[160];
-  std::snprintf(description, sizeof description,
-                "open-loop excitation: random multi-level steps of u1 and u2, holds %g..%g s, "
-                "seed %llu",
-                options.hold_min_s, options.hold_max_s,
-                static_cast<unsigned long long>(options.seed));
+  const std::string description =
+      "open-loop excitation: random multi-level steps of u1 and u2, holds " +
+      FormatSignificant(options.hold_min_s, 6) + ".." + FormatSignificant(options.hold_max_s, 6) +
+      " s, seed " + std::to_string(static_cast<unsigned long long>(options.seed));
   LogSidecar s = MakeLogSidecar(log, "simulator", description);
   s.sample_time_s = options.sample_time_s;
   s.seed = options.seed;

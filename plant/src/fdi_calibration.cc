@@ -6,6 +6,7 @@
 
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
+#include "anfis/core/number_format.h"
 #include "anfis/plant/control_design.h"
 #include "anfis/plant/three_tank_model.h"
 
@@ -134,17 +135,15 @@ nlohmann::json FdiCalibrationSettings::ToJson() const {
 
 std::string FdiCalibrationSummary::BriefReport() const {
   const auto& p = config.params;
-  char buf[512];
-  std::snprintf(
-      buf, sizeof buf,
-      "detection threshold %.6g; MMO thresholds (A/B/C/U, cm): %.3f/%.3f/%.3f/%.3f, "
-      "%.3f/%.3f/%.3f/%.3f, %.3f/%.3f/%.3f/%.3f",
-      p.actuator.eta_a_threshold, p.mmo_thresholds[0].gamma_a, p.mmo_thresholds[0].gamma_b,
-      p.mmo_thresholds[0].gamma_c, p.mmo_thresholds[0].gamma_u, p.mmo_thresholds[1].gamma_a,
-      p.mmo_thresholds[1].gamma_b, p.mmo_thresholds[1].gamma_c, p.mmo_thresholds[1].gamma_u,
-      p.mmo_thresholds[2].gamma_a, p.mmo_thresholds[2].gamma_b, p.mmo_thresholds[2].gamma_c,
-      p.mmo_thresholds[2].gamma_u);
-  return buf;
+  std::string s = "detection threshold " + FormatSignificant(p.actuator.eta_a_threshold, 6) +
+                  "; MMO thresholds (A/B/C/U, cm): ";
+  for (int m = 0; m < 3; ++m) {
+    const auto& g = p.mmo_thresholds[m];
+    s += std::string(m ? ", " : "") + FormatFixedPrintf(g.gamma_a, 3) + "/" +
+         FormatFixedPrintf(g.gamma_b, 3) + "/" + FormatFixedPrintf(g.gamma_c, 3) + "/" +
+         FormatFixedPrintf(g.gamma_u, 3);
+  }
+  return s;
 }
 
 FdiCalibrationSummary CalibrateFdi(const FdiConfig& start, const FdiCalibrationSettings& s,

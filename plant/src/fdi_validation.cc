@@ -6,6 +6,7 @@
 
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis::plant {
 
@@ -24,12 +25,7 @@ ActuatorFault ParseAlarm(const JsonCursor& c) {
   return ActuatorFault::kNone;
 }
 
-std::string Fixed(double v, int digits) {
-  if (v < 0) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
+std::string Fixed(double v, int digits) { return v < 0 ? "-" : FormatFixedPrintf(v, digits); }
 
 // Text for an XML 1.0 attribute value: the five markup characters as entities; tab, newline and
 // carriage return as character references (a raw one would be normalised to a space); the other
@@ -178,10 +174,9 @@ std::string RandomDayAlarm::Brief() const {
 }
 
 std::string RandomDaysResult::Brief() const {
-  char hours[32];
-  std::snprintf(hours, sizeof hours, "%g", hours_per_day);
-  std::string b = "random days: " + std::to_string(days) + " x " + hours + " h, " +
-                  std::to_string(alarms.size()) + " with an alarm";
+  std::string b = "random days: " + std::to_string(days) + " x " +
+                  FormatSignificant(hours_per_day, 6) + " h, " + std::to_string(alarms.size()) +
+                  " with an alarm";
   if (!alarms.empty()) {
     b += " (";
     for (std::size_t i = 0; i < alarms.size(); ++i) b += (i > 0 ? ", " : "") + alarms[i].Brief();

@@ -1,9 +1,9 @@
 // Eqs. (2)-(4): the tangent linear model of eq. (1) about an operating point.
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 #include "anfis/plant/control_design.h"
 
 namespace anfis::plant {
@@ -17,12 +17,12 @@ double OrificeSlope(double beta_times_area, double gravity, double head_cm) {
 
 void RequireHead(double head_cm, const char* name, const OperatingPoint& op) {
   if (std::isfinite(head_cm) && std::fabs(head_cm) >= kMinLinearizationHeadCm) return;
-  std::ostringstream s;
-  s.precision(10);
-  s << name << " = " << head_cm << " cm at levels (" << op.h[0] << ", " << op.h[1] << ", "
-    << op.h[2] << ") cm: the square root of eq. (1) is not differentiable at equal levels"
-    << " (|head| must be >= " << kMinLinearizationHeadCm << " cm)";
-  throw Error("linearize", s.str());
+  const auto g = [](double v) { return FormatSignificant(v, 10); };
+  throw Error("linearize", std::string(name) + " = " + g(head_cm) + " cm at levels (" + g(op.h[0]) +
+                               ", " + g(op.h[1]) + ", " + g(op.h[2]) +
+                               ") cm: the square root of eq. (1) is not differentiable at equal "
+                               "levels (|head| must be >= " +
+                               g(kMinLinearizationHeadCm) + " cm)");
 }
 
 }  // namespace

@@ -3,23 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <sstream>
 
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis::plant {
 
 namespace {
 
 constexpr const char* kSchema = "anfis.scenario/1";
-
-std::string Num(double v, int precision = 6) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
 
 // The trace ends exactly at duration_s only when it is a whole number of samples.
 bool WholeSamples(double duration_s, double sample_time_s) {
@@ -282,7 +275,8 @@ ControlSpec ParseControl(const JsonCursor& j, const PlantParameters& plant) {
       }
       point.h3_cm = s["h3_cm"].Number();
       if (!(point.h3_cm > 0 && point.h3_cm < plant.tank_height_cm)) {
-        s["h3_cm"].Fail("set point must be inside (0, " + Num(plant.tank_height_cm) + ") cm");
+        s["h3_cm"].Fail("set point must be inside (0, " +
+                        FormatSignificant(plant.tank_height_cm, 6) + ") cm");
       }
       c.set_points.push_back(point);
     }
@@ -346,7 +340,8 @@ Scenario ParseScenario(const JsonCursor& j) {
   if (j.Has("sample_time_s")) s.sim.sample_time_s = j["sample_time_s"].PositiveNumber();
   if (s.duration_s / s.sim.sample_time_s > 1e8) j["duration_s"].Fail("more than 1e8 samples");
   if (!WholeSamples(s.duration_s, s.sim.sample_time_s)) {
-    j["duration_s"].Fail("must be a whole number of samples of " + Num(s.sim.sample_time_s) + " s");
+    j["duration_s"].Fail("must be a whole number of samples of " +
+                         FormatSignificant(s.sim.sample_time_s, 6) + " s");
   }
   if (j.Has("substeps")) s.sim.substeps = static_cast<int>(j["substeps"].IntegerInRange(1, 10000));
 
@@ -636,55 +631,52 @@ Log RunScenario(const Scenario& s, ScenarioSummary* summary_out) {
       (sim.StoredVolume() - v0) - (sum.ledger.inflow_cm3 - sum.ledger.outflow_cm3 -
                                    sum.ledger.spill_cm3 + sum.ledger.dry_clamp_cm3);
   if (sum.termination == ScenarioTermination::kCompleted) {
-    sum.message =
-        "ran " + std::to_string(sum.samples) + " samples to t = " + Num(sum.end_time_s) + " s";
+    sum.message = "ran " + std::to_string(sum.samples) +
+                  " samples to t = " + FormatSignificant(sum.end_time_s, 6) + " s";
   } else {
     int tank = 0;
     for (int i = 1; i < 3; ++i) {
       if (sum.spill_per_tank_cm3[i] > sum.spill_per_tank_cm3[tank]) tank = i;
     }
-    sum.message = "stopped at t = " + Num(sum.end_time_s) + " s: tank " + std::to_string(tank + 1) +
-                  " overflowed";
+    sum.message = "stopped at t = " + FormatSignificant(sum.end_time_s, 6) + " s: tank " +
+                  std::to_string(tank + 1) + " overflowed";
   }
   if (summary_out) *summary_out = sum;
   return log;
 }
 
 std::string ScenarioSummary::BriefReport() const {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(2);
-  s << "scenario " << name << ": " << ScenarioTerminationName(termination) << " (" << message
-    << ")\n";
-  s << "  levels h1/h2/h3   final " << final_levels_cm[0] << " / " << final_levels_cm[1] << " / "
-    << final_levels_cm[2] << " cm, peak " << peak_levels_cm[0] << " / " << peak_levels_cm[1]
-    << " / " << peak_levels_cm[2] << " cm\n";
-  s << "  CV1 fault         ";
+  const auto f = [](double v) { return FormatFixedPrintf(v, 2); };
+  std::string s =
+      "scenario " + name + ": " + ScenarioTerminationName(termination) + " (" + message + ")\n";
+  s += "  levels h1/h2/h3   final " + f(final_levels_cm[0]) + " / " + f(final_levels_cm[1]) +
+       " / " + f(final_levels_cm[2]) + " cm, peak " + f(peak_levels_cm[0]) + " / " +
+       f(peak_levels_cm[1]) + " / " + f(peak_levels_cm[2]) + " cm\n";
+  s += "  CV1 fault         ";
   if (cv1_fault_at_s >= 0) {
-    s << ValveFaultName(cv1_fault) << " at " << cv1_fault_at_s << " s\n";
+    s += std::string(ValveFaultName(cv1_fault)) + " at " + f(cv1_fault_at_s) + " s\n";
   } else {
-    s << "none\n";
+    s += "none\n";
   }
-  s << "  reconfiguration   ";
+  s += "  reconfiguration   ";
   if (reconfigured_at_s >= 0) {
-    s << "at " << reconfigured_at_s << " s (CV1 isolated, u2 state feedback)\n";
+    s += "at " + f(reconfigured_at_s) + " s (CV1 isolated, u2 state feedback)\n";
   } else {
-    s << "none\n";
+    s += "none\n";
   }
-  s << "  overflow          ";
+  s += "  overflow          ";
   if (overflowed) {
-    s << "yes, from " << first_overflow_s << " s, spill " << total_spill_cm3 << " cm^3 (T1 "
-      << spill_per_tank_cm3[0] << ", T2 " << spill_per_tank_cm3[1] << ", T3 "
-      << spill_per_tank_cm3[2] << ")\n";
+    s += "yes, from " + f(first_overflow_s) + " s, spill " + f(total_spill_cm3) + " cm^3 (T1 " +
+         f(spill_per_tank_cm3[0]) + ", T2 " + f(spill_per_tank_cm3[1]) + ", T3 " +
+         f(spill_per_tank_cm3[2]) + ")\n";
   } else {
-    s << "none\n";
+    s += "none\n";
   }
-  s << "  IAE of h3         " << iae_h3_cm_s << " cm.s from " << iae_from_s << " s\n";
-  s.unsetf(std::ios::fixed);
-  s.precision(3);
-  s << "  volume balance    " << volume_balance_error_cm3 << " cm^3 of " << ledger.inflow_cm3
-    << " cm^3 in";  // no final newline: callers add their own
-  return s.str();
+  s += "  IAE of h3         " + f(iae_h3_cm_s) + " cm.s from " + f(iae_from_s) + " s\n";
+  s += "  volume balance    " + FormatSignificant(volume_balance_error_cm3, 3) + " cm^3 of " +
+       FormatSignificant(ledger.inflow_cm3, 3) +
+       " cm^3 in";  // no final newline: callers add their own
+  return s;
 }
 
 }  // namespace anfis::plant

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis::plant {
 
@@ -125,13 +126,13 @@ Simulator::Simulator(const PlantParameters& params, const SimulatorOptions& opti
   for (int i = 0; i < 3; ++i) {
     if (!(std::isfinite(h_[i]) && h_[i] >= 0 && h_[i] <= params_.tank_height_cm)) {
       throw Error("simulator", "initial level h" + std::to_string(i + 1) + " = " +
-                                   std::to_string(h_[i]) + " cm is outside the tank");
+                                   FormatFixedPrintf(h_[i], 6) + " cm is outside the tank");
     }
   }
   for (double pos : {cv1_position_pct, cv2_position_pct}) {
     if (!(std::isfinite(pos) && pos >= 0 && pos <= 100)) {
-      throw Error("simulator",
-                  "initial valve position " + std::to_string(pos) + " % is outside [0, 100] %");
+      throw Error("simulator", "initial valve position " + FormatFixedPrintf(pos, 6) +
+                                   " % is outside [0, 100] %");
     }
   }
   cv1_pos_ = cv1_position_pct;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis::plant {
 
@@ -88,8 +89,9 @@ void CheckInside(const PlantParameters& p, const OperatingPoint& op) {
   for (int i = 0; i < 3; ++i) {
     if (!(op.h[i] >= 0 && op.h[i] <= p.tank_height_cm)) {
       throw Error("steady state", "level h" + std::to_string(i + 1) + " = " +
-                                      std::to_string(op.h[i]) + " cm is outside the tank [0, " +
-                                      std::to_string(p.tank_height_cm) + "] cm");
+                                      FormatFixedPrintf(op.h[i], 6) +
+                                      " cm is outside the tank [0, " +
+                                      FormatFixedPrintf(p.tank_height_cm, 6) + "] cm");
     }
   }
 }
@@ -142,8 +144,8 @@ OperatingPoint SolveOperatingPointForH3(const PlantParameters& p, double h3_cm, 
       guess, "h3 set point with u2 fixed");
   OperatingPoint op{LevelsFrom(z[0], z[1], h3_cm), z[2], u2_pct};
   if (!(op.u1_pct >= 0 && op.u1_pct <= 100)) {
-    throw Error("steady state", "h3 = " + std::to_string(h3_cm) + " cm needs u1 = " +
-                                    std::to_string(op.u1_pct) + " %, outside [0, 100] %");
+    throw Error("steady state", "h3 = " + FormatFixedPrintf(h3_cm, 6) + " cm needs u1 = " +
+                                    FormatFixedPrintf(op.u1_pct, 6) + " %, outside [0, 100] %");
   }
   CheckInside(p, op);
   return op;
@@ -167,8 +169,8 @@ OperatingPoint SolveOperatingPointForH3WithU2(const PlantParameters& p, double h
       guess, "h3 set point with u1 fixed");
   OperatingPoint op{LevelsFrom(z[0], z[1], h3_cm), u1_pct, z[2]};
   if (!(op.u2_pct >= 0 && op.u2_pct <= 100)) {
-    throw Error("steady state", "h3 = " + std::to_string(h3_cm) + " cm needs u2 = " +
-                                    std::to_string(op.u2_pct) + " %, outside [0, 100] %");
+    throw Error("steady state", "h3 = " + FormatFixedPrintf(h3_cm, 6) + " cm needs u2 = " +
+                                    FormatFixedPrintf(op.u2_pct, 6) + " %, outside [0, 100] %");
   }
   CheckInside(p, op);
   return op;
