@@ -2,10 +2,10 @@
 #include "anfis/codegen/c_interface.h"
 
 #include <cctype>
-#include <cstdio>
 #include <string>
 
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/version.h"
 #include "anfis/runtime/dedicated_observer.h"
 #include "anfis/runtime/fdi_system.h"
@@ -49,9 +49,7 @@ std::string Upper(const std::string& s) {
 
 // A double as a C literal that reads back exactly.
 std::string DoubleLiteral(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  std::string s = buf;
+  std::string s = FormatMaxDigits(v);
   if (s.find_first_of(".eE") == std::string::npos) s += ".0";
   return s;
 }

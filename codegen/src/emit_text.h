@@ -15,6 +15,7 @@
 
 #include "anfis/codegen/emitter.h"
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 #include "anfis/runtime/sugeno.h"
 #include "anfis/runtime/sugeno_fast.h"
 
@@ -59,21 +60,18 @@ class NumberFormat {
  public:
   explicit NumberFormat(Scalar scalar) : scalar_(scalar) {}
   std::string operator()(double v) const {
-    char buf[64];
+    std::string s;
     if (scalar_ == Scalar::kFloat) {
       const float f = static_cast<float>(v);
       if (!std::isfinite(f)) {
-        std::snprintf(buf, sizeof buf, "%.17g", v);
         throw Error("emit --scalar float",
-                    std::string("the value ") + buf + " is not a finite float");
+                    "the value " + FormatMaxDigits(v) + " is not a finite float");
       }
-      std::snprintf(buf, sizeof buf, "%.*gf", std::numeric_limits<float>::max_digits10,
-                    static_cast<double>(f));
+      s = FormatMaxDigits(f) + "f";
     } else {
       if (!std::isfinite(v)) throw Error("emit", "a value to emit is not finite");
-      std::snprintf(buf, sizeof buf, "%.*g", std::numeric_limits<double>::max_digits10, v);
+      s = FormatMaxDigits(v);
     }
-    std::string s = buf;
     // "1" -> "1.0" (or "1.0f") so that every literal is a floating-point literal.
     const bool has_point = s.find_first_of(".eEn") != std::string::npos;
     if (!has_point) {

@@ -2,11 +2,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <iomanip>
 #include <limits>
-#include <sstream>
 
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 #include "anfis/trainer/premise.h"
 
 namespace anfis::trainer {
@@ -157,17 +156,17 @@ std::vector<double> TrainSummary::CheckCurve() const {
 }
 
 std::string TrainSummary::BriefReport() const {
-  std::ostringstream out;
-  out << std::setprecision(6);
-  out << "ANFIS hybrid training: " << num_rules << " rules, " << num_premise_parameters
-      << " premise + " << num_consequent_parameters << " consequent parameters\n";
-  out << "iterations: " << (iterations.empty() ? 0 : iterations.back().iteration)
-      << ", best at iteration " << best_iteration << ": train RMSE " << best_train_rmse;
-  if (has_check) out << ", check RMSE " << best_check_rmse;
-  out << "\ntermination: " << TerminationReasonString(termination);
-  if (!message.empty()) out << " (" << message << ")";
-  out << "\ntime: " << total_time_s << " s\n";
-  return out.str();
+  std::string out = "ANFIS hybrid training: " + std::to_string(num_rules) + " rules, " +
+                    std::to_string(num_premise_parameters) + " premise + " +
+                    std::to_string(num_consequent_parameters) + " consequent parameters\n";
+  out += "iterations: " + std::to_string(iterations.empty() ? 0 : iterations.back().iteration) +
+         ", best at iteration " + std::to_string(best_iteration) + ": train RMSE " +
+         FormatSignificant(best_train_rmse, 6);
+  if (has_check) out += ", check RMSE " + FormatSignificant(best_check_rmse, 6);
+  out += std::string("\ntermination: ") + TerminationReasonString(termination);
+  if (!message.empty()) out += " (" + message + ")";
+  out += "\ntime: " + FormatSignificant(total_time_s, 6) + " s\n";
+  return out;
 }
 
 size_t NumPremiseParameters(const AnfisModel& model) {
@@ -278,16 +277,16 @@ TrainSummary TrainHybrid(const Dataset& train, const Dataset* check, const Train
     if (options.progress) options.progress(info);
     if (info.train_rmse > options.divergence_factor * best_train) {
       summary.termination = TerminationReason::kDiverged;
-      summary.message = "training RMSE " + std::to_string(info.train_rmse) + " at iteration " +
-                        std::to_string(iteration) + " exceeds " +
-                        std::to_string(options.divergence_factor) + " x the best " +
-                        std::to_string(best_train);
+      summary.message = "training RMSE " + FormatFixedPrintf(info.train_rmse, 6) +
+                        " at iteration " + std::to_string(iteration) + " exceeds " +
+                        FormatFixedPrintf(options.divergence_factor, 6) + " x the best " +
+                        FormatFixedPrintf(best_train, 6);
       break;
     }
     if (selection <= options.target_rmse) {
       summary.termination = TerminationReason::kTargetReached;
-      summary.message =
-          "RMSE " + std::to_string(selection) + " <= target " + std::to_string(options.target_rmse);
+      summary.message = "RMSE " + FormatFixedPrintf(selection, 6) + " <= target " +
+                        FormatFixedPrintf(options.target_rmse, 6);
       break;
     }
     if (since_best >= options.patience) {

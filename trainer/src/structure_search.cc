@@ -8,11 +8,11 @@
 #include <map>
 #include <memory>
 #include <set>
-#include <sstream>
 #include <type_traits>
 #include <utility>
 
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis::trainer {
 namespace {
@@ -23,15 +23,6 @@ using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::string Quoted(const std::string& name) { return "'" + name + "'"; }
-
-std::string Number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
 }
 
 std::string TerminationString(nlopt_result result) {
@@ -183,7 +174,8 @@ bool IsValidSearchSpace(const std::vector<SearchVariable>& space, std::string* e
   std::set<std::string> names;
   for (size_t i = 0; i < space.size() && e.empty(); ++i) {
     const SearchVariable& v = space[i];
-    const std::string name = v.name.empty() ? "variable " + std::to_string(i) : Quoted(v.name);
+    const std::string name =
+        v.name.empty() ? "variable " + std::to_string(i) : SingleQuoted(v.name);
     if (v.name.empty()) {
       e = name + " has an empty name";
     } else if (!names.insert(v.name).second) {
@@ -191,12 +183,13 @@ bool IsValidSearchSpace(const std::vector<SearchVariable>& space, std::string* e
     } else if (!std::isfinite(v.lower) || !std::isfinite(v.upper)) {
       e = name + ": bounds must be finite";
     } else if (v.lower > v.upper) {
-      e = name + ": lower bound " + Number(v.lower) + " > upper bound " + Number(v.upper);
+      e = name + ": lower bound " + FormatMaxDigits(v.lower) + " > upper bound " +
+          FormatMaxDigits(v.upper);
     } else if (v.integer && (std::floor(v.lower) != v.lower || std::floor(v.upper) != v.upper)) {
-      e = name + ": an integer variable needs integral bounds, got [" + Number(v.lower) + ", " +
-          Number(v.upper) + "]";
+      e = name + ": an integer variable needs integral bounds, got [" + FormatMaxDigits(v.lower) +
+          ", " + FormatMaxDigits(v.upper) + "]";
     } else if (!v.integer && v.upper > v.lower && (!(v.step > 0.0) || !std::isfinite(v.step))) {
-      e = name + ": a continuous variable needs a finite step > 0, got " + Number(v.step);
+      e = name + ": a continuous variable needs a finite step > 0, got " + FormatMaxDigits(v.step);
     }
   }
   if (error != nullptr) *error = e;
@@ -213,7 +206,8 @@ StructurePoint RoundToStructure(const std::vector<SearchVariable>& space,
   for (size_t i = 0; i < space.size(); ++i) {
     const SearchVariable& v = space[i];
     if (!std::isfinite(values[i])) {
-      throw Error(kWhere, "variable " + Quoted(v.name) + ": non-finite value " + Number(values[i]));
+      throw Error(kWhere, "variable " + SingleQuoted(v.name) + ": non-finite value " +
+                              FormatMaxDigits(values[i]));
     }
     double r = values[i];
     if (v.integer) {
