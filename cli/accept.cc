@@ -16,6 +16,7 @@
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
 #include "anfis/core/model_json.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/observer_data.h"
 #include "anfis/core/observer_eval.h"
 #include "anfis/core/progress.h"
@@ -100,20 +101,20 @@ void RegisterAccept(CLI::App& app) {
                                     {"diverged", r.diverged},
                                     {"one_step_rmse_cm", r.one_step_rmse}};
         if (r.diverged) {
-          row.push_back("diverged at " + FormatFixed(r.divergence_time_s, 0) + " s");
+          row.push_back("diverged at " + FormatFixedPrintf(r.divergence_time_s, 0) + " s");
           j["divergence_time_s"] = r.divergence_time_s;
           failures.push_back(models[i].name() + " diverges on " + l.source + " at " +
-                             FormatFixed(r.divergence_time_s, 0) + " s");
+                             FormatFixedPrintf(r.divergence_time_s, 0) + " s");
           worst[i] = INFINITY;
         } else {
-          row.push_back(FormatFixed(r.free_run_rmse, 3));
+          row.push_back(FormatFixedPrintf(r.free_run_rmse, 3));
           j["free_run_rmse_cm"] = r.free_run_rmse;
           j["free_run_max_abs_error_cm"] = r.free_run_max_abs_error;
           worst[i] = std::max(worst[i], r.free_run_rmse);
           if (r.free_run_rmse > args->max_rmse_cm) {
             failures.push_back(models[i].name() + " on " + l.source + ": free-run RMSE " +
-                               FormatFixed(r.free_run_rmse, 3) + " cm > " +
-                               FormatFixed(args->max_rmse_cm, 3) + " cm");
+                               FormatFixedPrintf(r.free_run_rmse, 3) + " cm > " +
+                               FormatFixedPrintf(args->max_rmse_cm, 3) + " cm");
           }
         }
         results.push_back(j);
@@ -121,14 +122,14 @@ void RegisterAccept(CLI::App& app) {
       table.AddRow(row);
     }
     std::vector<std::string> last = {"worst"};
-    for (double w : worst) last.push_back(std::isfinite(w) ? FormatFixed(w, 3) : "diverged");
+    for (double w : worst) last.push_back(std::isfinite(w) ? FormatFixedPrintf(w, 3) : "diverged");
     table.AddRow(last);
 
     if (!args->report.empty()) {
       const std::string md =
           "# Free-run validation of the observers\n\nFree-run RMSE [cm] against the " +
           std::string(args->reference == "true" ? "true (noise-free) level" : "measured level") +
-          "; acceptance: no divergence and RMSE <= " + FormatFixed(args->max_rmse_cm, 2) +
+          "; acceptance: no divergence and RMSE <= " + FormatFixedPrintf(args->max_rmse_cm, 2) +
           " cm on every log.\n\n" + table.FormatMarkdown() + "\n" +
           (failures.empty() ? std::string("Every model passes.\n")
                             : std::to_string(failures.size()) + " failure(s).\n");

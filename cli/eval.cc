@@ -9,6 +9,7 @@
 #include "anfis/core/error.h"
 #include "anfis/core/log.h"
 #include "anfis/core/model_json.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/observer_data.h"
 #include "anfis/core/observer_eval.h"
 #include "anfis/core/table.h"
@@ -85,11 +86,12 @@ void EvalObserver(const EvalArgs& a, const AnfisModel& model, CLI::App* cmd) {
     WriteLogCsv(a.trace, trace);
   }
   if (a.quiet) {
-    std::printf(
-        "%s one_step_rmse_cm=%.6g free_run_rmse_cm=%.6g free_run_max_abs_error_cm=%.6g %s\n",
-        model.name().c_str(), r.one_step_rmse, r.free_run_rmse, r.free_run_max_abs_error,
-        r.diverged ? ("diverged_at_row=" + std::to_string(r.divergence_row)).c_str()
-                   : "diverged=no");
+    std::printf("%s one_step_rmse_cm=%s free_run_rmse_cm=%s free_run_max_abs_error_cm=%s %s\n",
+                model.name().c_str(), FormatSignificant(r.one_step_rmse, 6).c_str(),
+                FormatSignificant(r.free_run_rmse, 6).c_str(),
+                FormatSignificant(r.free_run_max_abs_error, 6).c_str(),
+                r.diverged ? ("diverged_at_row=" + std::to_string(r.divergence_row)).c_str()
+                           : "diverged=no");
   } else {
     std::printf("model %s (observer of %s: %zu inputs, %zu rules) on %s\n", model.name().c_str(),
                 model.output().c_str(), model.num_inputs(), model.num_rules(), a.log.c_str());
@@ -156,8 +158,9 @@ void EvalStatic(const EvalArgs& a, const AnfisModel& model, CLI::App* cmd) {
     WriteTableCsv(a.trace, trace);
   }
   if (a.quiet) {
-    std::printf("%s rmse=%.6g max_abs_error=%.6g rows=%zu\n", model.name().c_str(), r.rmse,
-                r.max_abs_error, data.num_rows);
+    std::printf("%s rmse=%s max_abs_error=%s rows=%zu\n", model.name().c_str(),
+                FormatSignificant(r.rmse, 6).c_str(), FormatSignificant(r.max_abs_error, 6).c_str(),
+                data.num_rows);
   } else {
     std::printf("model %s (static: %zu inputs, %zu rules) on %s, output %s\n", model.name().c_str(),
                 model.num_inputs(), model.num_rules(), source.c_str(), output.c_str());

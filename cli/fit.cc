@@ -10,6 +10,7 @@
 #include "anfis/core/anfis_model.h"
 #include "anfis/core/error.h"
 #include "anfis/core/model_json.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/progress.h"
 #include "anfis/core/table.h"
 #include "anfis/core/version.h"
@@ -141,7 +142,7 @@ void RegisterFit(CLI::App& app) {
     prov["train"] = args->train;
     if (!args->check.empty()) prov["check"] = args->check;
     prov["init"] = args->mfs > 0 ? "grid " + std::to_string(args->mfs) + " " + args->mf
-                                 : "subclust radius " + std::to_string(args->radius);
+                                 : "subclust radius " + FormatFixedPrintf(args->radius, 6);
     prov["optimizer"] = args->optimizer;
     prov["best_iteration"] = summary.best_iteration;
     prov["train_rmse"] = summary.best_train_rmse;
@@ -149,8 +150,10 @@ void RegisterFit(CLI::App& app) {
     SaveModel(model, args->out);
 
     std::printf("%s\n", summary.BriefReport().c_str());
-    std::printf("train RMSE %.6g", Rmse(model, train));
-    if (!args->check.empty()) std::printf("   check RMSE %.6g", Rmse(model, check));
+    std::printf("train RMSE %s", FormatSignificant(Rmse(model, train), 6).c_str());
+    if (!args->check.empty()) {
+      std::printf("   check RMSE %s", FormatSignificant(Rmse(model, check), 6).c_str());
+    }
     std::printf("\nmodel: %s\n", args->out.c_str());
   });
 }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "anfis/core/json_cursor.h"
+#include "anfis/core/number_format.h"
 #include "anfis/plant/control_design.h"
 #include "anfis/plant/plant_parameters.h"
 #include "command.h"
@@ -16,11 +17,10 @@ namespace {
 
 std::string FormatMatrix(const char* name, const Eigen::Matrix3d& m) {
   std::string out;
-  char buf[160];
+  const auto e = [](double v) { return PadLeft(FormatScientific(v, 6), 13); };
   for (int r = 0; r < 3; ++r) {
-    std::snprintf(buf, sizeof buf, "  %s%s [ %13.6e %13.6e %13.6e ]\n", r == 1 ? name : " ",
-                  r == 1 ? " =" : "  ", m(r, 0), m(r, 1), m(r, 2));
-    out += buf;
+    out += std::string("  ") + (r == 1 ? name : " ") + (r == 1 ? " =" : "  ") + " [ " + e(m(r, 0)) +
+           " " + e(m(r, 1)) + " " + e(m(r, 2)) + " ]\n";
   }
   return out;
 }

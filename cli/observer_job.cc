@@ -44,10 +44,4 @@ ObserverJob LoadObserverJob(const ObserverJobArgs& args) {
   return job;
 }
 
-std::string FormatFixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
 }  // namespace anfis::cli

@@ -39,7 +39,4 @@ struct ObserverJob {
 // JSON pointer or column.
 ObserverJob LoadObserverJob(const ObserverJobArgs& args);
 
-// v with `decimals` digits after the point ("%.*f").
-std::string FormatFixed(double v, int decimals);
-
 }  // namespace anfis::cli

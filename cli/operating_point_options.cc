@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "anfis/core/error.h"
+#include "anfis/core/number_format.h"
 
 namespace anfis::cli {
 
@@ -28,14 +29,12 @@ std::string FormatOperatingPoint(const plant::PlantParameters& p, const plant::O
   in.cv1_flow_cm3_s = p.k1_cm3_per_pct_s * op.u1_pct;
   in.cv2_flow_cm3_s = p.k2_cm3_per_pct_s * op.u2_pct;
   const plant::TankFlows f = plant::ComputeFlows(p, op.h, in);
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "  h1 = %8.4f cm    h2 = %8.4f cm    h3 = %8.4f cm\n"
-                "  u1 = %8.4f %%     u2 = %8.4f %%\n"
-                "  q_cv1 = %.4f  q12 = %.4f  q23 = %.4f  q_cv2 = %.4f  q3 = %.4f cm^3/s\n",
-                op.h[0], op.h[1], op.h[2], op.u1_pct, op.u2_pct, in.cv1_flow_cm3_s, f.q12, f.q23,
-                in.cv2_flow_cm3_s, f.q3);
-  return buf;
+  const auto w = [](double v) { return PadLeft(FormatFixedPrintf(v, 4), 8); };
+  const auto q = [](double v) { return FormatFixedPrintf(v, 4); };
+  return "  h1 = " + w(op.h[0]) + " cm    h2 = " + w(op.h[1]) + " cm    h3 = " + w(op.h[2]) +
+         " cm\n  u1 = " + w(op.u1_pct) + " %     u2 = " + w(op.u2_pct) +
+         " %\n  q_cv1 = " + q(in.cv1_flow_cm3_s) + "  q12 = " + q(f.q12) + "  q23 = " + q(f.q23) +
+         "  q_cv2 = " + q(in.cv2_flow_cm3_s) + "  q3 = " + q(f.q3) + " cm^3/s\n";
 }
 
 }  // namespace anfis::cli

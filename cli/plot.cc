@@ -13,6 +13,7 @@
 #include "anfis/core/error.h"
 #include "anfis/core/log.h"
 #include "anfis/core/model_json.h"
+#include "anfis/core/number_format.h"
 #include "plot_command.h"
 
 namespace anfis::cli {
@@ -99,8 +100,8 @@ Log TimeWindow(const Log& log, double from_s, double to_s, const std::string& pa
     for (size_t c = 0; c < log.columns.size(); ++c) window.values[c].push_back(log.values[c][r]);
   }
   if (window.rows() < 2) {
-    throw Error(path, "fewer than two rows between --from " + std::to_string(from_s) +
-                          " s and --to " + std::to_string(to_s) + " s");
+    throw Error(path, "fewer than two rows between --from " + FormatFixedPrintf(from_s, 6) +
+                          " s and --to " + FormatFixedPrintf(to_s, 6) + " s");
   }
   return window;
 }

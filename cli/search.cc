@@ -20,6 +20,7 @@
 #include "anfis/core/atomic_file.h"
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/observer_data.h"
 #include "anfis/core/observer_eval.h"
 #include "anfis/core/progress.h"
@@ -116,7 +117,7 @@ trainer::StructureEvaluation Score(const AnfisModel& model,
     if (r.diverged) {
       e.ok = false;
       e.note = "diverged on training log " + std::filesystem::path(l.source).filename().string() +
-               " at " + FormatFixed(r.divergence_time_s, 0) + " s";
+               " at " + FormatFixedPrintf(r.divergence_time_s, 0) + " s";
       return e;
     }
   }
@@ -126,7 +127,7 @@ trainer::StructureEvaluation Score(const AnfisModel& model,
     if (r.diverged) {
       e.ok = false;
       e.note = "diverged on " + std::filesystem::path(l.source).filename().string() + " at " +
-               FormatFixed(r.divergence_time_s, 0) + " s";
+               FormatFixedPrintf(r.divergence_time_s, 0) + " s";
       return e;
     }
     sq += r.free_run_rmse * r.free_run_rmse * static_cast<double>(r.num_evaluated);
@@ -223,9 +224,10 @@ void RegisterSearch(CLI::App& app) {
       options.progress = [&](const trainer::SearchCandidate& c) {
         ++calls;
         progress.Update(
-            calls, "radius " + FormatFixed(c.point[0], 2) + " lags " + FormatFixed(c.point[1], 0) +
-                       " rules " + std::to_string(c.evaluation.rules) + " RMSE " +
-                       (c.evaluation.ok ? FormatFixed(c.evaluation.error, 4) : "failed"));
+            calls, "radius " + FormatFixedPrintf(c.point[0], 2) + " lags " +
+                       FormatFixedPrintf(c.point[1], 0) + " rules " +
+                       std::to_string(c.evaluation.rules) + " RMSE " +
+                       (c.evaluation.ok ? FormatFixedPrintf(c.evaluation.error, 4) : "failed"));
       };
       const trainer::StructureSearchSummary summary =
           trainer::SearchStructure(space, evaluate, options);
@@ -240,12 +242,12 @@ void RegisterSearch(CLI::App& app) {
       nlohmann::ordered_json& o = spec_out["observers"][i];
       o["regressors"] = RegressorsJson(chosen);
       if (!o.contains("training")) o["training"] = nlohmann::ordered_json::object();
-      o["training"]["radius"] = std::stod(FormatFixed(best->point[0], 4));
+      o["training"]["radius"] = std::stod(FormatFixedPrintf(best->point[0], 4));
 
       table.AddRow({base.name, base.output, SensorOf(base), std::to_string(best->evaluation.rules),
-                    std::to_string(best->evaluation.rules), FormatFixed(best->point[1], 0),
+                    std::to_string(best->evaluation.rules), FormatFixedPrintf(best->point[1], 0),
                     std::to_string(best->evaluation.parameters),
-                    FormatFixed(best->evaluation.error, 4),
+                    FormatFixedPrintf(best->evaluation.error, 4),
                     std::to_string(summary.candidates.size())});
       SummaryTable cands({{"#"},
                           {"radius"},
@@ -259,12 +261,12 @@ void RegisterSearch(CLI::App& app) {
       nlohmann::ordered_json cand_json = nlohmann::ordered_json::array();
       for (const trainer::SearchCandidate& c : summary.candidates) {
         cands.AddRow({std::to_string(c.index) + (c.index == best->index ? " *" : ""),
-                      FormatFixed(c.point[0], 2), FormatFixed(c.point[1], 0),
+                      FormatFixedPrintf(c.point[0], 2), FormatFixedPrintf(c.point[1], 0),
                       std::to_string(c.evaluation.rules), std::to_string(c.evaluation.parameters),
-                      c.evaluation.ok ? FormatFixed(c.evaluation.error, 4) : "-",
-                      c.evaluation.ok ? FormatFixed(c.objective, 4) : "-", FormatFixed(c.time_s, 1),
-                      c.evaluation.note});
-        nlohmann::ordered_json cj = {{"radius", std::stod(FormatFixed(c.point[0], 4))},
+                      c.evaluation.ok ? FormatFixedPrintf(c.evaluation.error, 4) : "-",
+                      c.evaluation.ok ? FormatFixedPrintf(c.objective, 4) : "-",
+                      FormatFixedPrintf(c.time_s, 1), c.evaluation.note});
+        nlohmann::ordered_json cj = {{"radius", std::stod(FormatFixedPrintf(c.point[0], 4))},
                                      {"sensor_lags", static_cast<int>(c.point[1])},
                                      {"ok", c.evaluation.ok},
                                      {"rules", c.evaluation.rules},
@@ -282,7 +284,7 @@ void RegisterSearch(CLI::App& app) {
                  std::to_string(summary.nlopt_evaluations) + " NLopt evaluations, " +
                  std::to_string(summary.candidates.size()) + " distinct structures trained (" +
                  std::to_string(summary.repeats) + " repeats reused), " +
-                 FormatFixed(summary.total_time_s, 0) + " s; " + summary.termination +
+                 FormatFixedPrintf(summary.total_time_s, 0) + " s; " + summary.termination +
                  ". * = chosen.\n\n" + cands.FormatMarkdown();
       report.push_back({{"observer", base.name},
                         {"output", base.output},
@@ -298,13 +300,13 @@ void RegisterSearch(CLI::App& app) {
     const std::string intro =
         "# Structure search of the observers (the paper's Table III)\n\n`anfis search --config " +
         args->config + "`: NLopt DIRECT-L over the clustering radius in [" +
-        FormatFixed(config.radius_min, 2) + ", " + FormatFixed(config.radius_max, 2) + "] (step " +
-        FormatFixed(config.radius_step, 2) + ") and the sensor lag depth in [" +
+        FormatFixedPrintf(config.radius_min, 2) + ", " + FormatFixedPrintf(config.radius_max, 2) +
+        "] (step " + FormatFixedPrintf(config.radius_step, 2) + ") and the sensor lag depth in [" +
         std::to_string(config.lags_min) + ", " + std::to_string(config.lags_max) + "], " +
         std::to_string(config.evaluations) +
         " evaluations per observer. Score: free-run RMSE against the measured level " +
         std::string(config.worst_log ? "of the worst checking log" : "over the checking logs") +
-        " + " + FormatFixed(config.parsimony_cm * 1e4, 1) +
+        " + " + FormatFixedPrintf(config.parsimony_cm * 1e4, 1) +
         "e-4 cm per parameter; a divergence in the whole-log free run on any checking or "
         "training log fails the candidate. MFs per "
         "input = rules (scatter partition).\n\n";

@@ -7,6 +7,7 @@
 #include "anfis/core/error.h"
 #include "anfis/core/log.h"
 #include "anfis/core/log_sidecar.h"
+#include "anfis/core/number_format.h"
 #include "anfis/plant/plant_parameters.h"
 #include "anfis/plant/scenario.h"
 #include "command.h"
@@ -34,10 +35,15 @@ void PrintTable(const Log& trace, double every_s) {
     if (!(t + 1e-9 >= next || change || r + 1 == n)) continue;
     if (t + 1e-9 >= next) next += every_s;
     const int mode = static_cast<int>((*col[10])[r]);
-    std::printf("%8.0f %6.2f %8.3f %8.3f %8.3f %8.2f %8.2f %8.2f %5s %6.0f %5s\n", t, (*col[1])[r],
-                (*col[2])[r], (*col[3])[r], (*col[4])[r], (*col[5])[r], (*col[6])[r], (*col[7])[r],
-                (*col[8])[r] > 0.5 ? "on" : "off", (*col[9])[r],
-                mode == 0 ? "u1" : (mode == 1 ? "u2" : "open"));
+    const auto f = [](double v, int width, int decimals) {
+      return PadLeft(FormatFixedPrintf(v, decimals), static_cast<std::size_t>(width));
+    };
+    std::printf("%s %s %s %s %s %s %s %s %5s %s %5s\n", f(t, 8, 0).c_str(),
+                f((*col[1])[r], 6, 2).c_str(), f((*col[2])[r], 8, 3).c_str(),
+                f((*col[3])[r], 8, 3).c_str(), f((*col[4])[r], 8, 3).c_str(),
+                f((*col[5])[r], 8, 2).c_str(), f((*col[6])[r], 8, 2).c_str(),
+                f((*col[7])[r], 8, 2).c_str(), (*col[8])[r] > 0.5 ? "on" : "off",
+                f((*col[9])[r], 6, 0).c_str(), mode == 0 ? "u1" : (mode == 1 ? "u2" : "open"));
   }
 }
 

@@ -17,6 +17,7 @@
 #include "anfis/core/error.h"
 #include "anfis/core/json_cursor.h"
 #include "anfis/core/model_json.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/observer_data.h"
 #include "anfis/core/observer_eval.h"
 #include "anfis/core/progress.h"
@@ -158,14 +159,15 @@ void RegisterTrain(CLI::App& app) {
       SaveModel(model, path);
 
       const size_t params = summary.num_premise_parameters + summary.num_consequent_parameters;
-      table.AddRow(
-          {spec.name, spec.output, std::to_string(model.num_inputs()),
-           std::to_string(model.num_rules()), std::to_string(params),
-           std::to_string(summary.iterations.size() - 1), FormatFixed(summary.best_train_rmse, 4),
-           summary.has_check ? FormatFixed(summary.best_check_rmse, 4) : "-",
-           diverged ? std::string("diverged")
-                    : (std::isfinite(free_rmse) ? FormatFixed(free_rmse, 4) : std::string("-")),
-           FormatFixed(summary.total_time_s, 1)});
+      table.AddRow({spec.name, spec.output, std::to_string(model.num_inputs()),
+                    std::to_string(model.num_rules()), std::to_string(params),
+                    std::to_string(summary.iterations.size() - 1),
+                    FormatFixedPrintf(summary.best_train_rmse, 4),
+                    summary.has_check ? FormatFixedPrintf(summary.best_check_rmse, 4) : "-",
+                    diverged ? std::string("diverged")
+                             : (std::isfinite(free_rmse) ? FormatFixedPrintf(free_rmse, 4)
+                                                         : std::string("-")),
+                    FormatFixedPrintf(summary.total_time_s, 1)});
       report.push_back(
           {{"observer", spec.name},
            {"output", spec.output},

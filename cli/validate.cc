@@ -14,6 +14,7 @@
 #include "anfis/core/fdi_config.h"
 #include "anfis/core/fdi_observers.h"
 #include "anfis/core/log.h"
+#include "anfis/core/number_format.h"
 #include "anfis/core/plot.h"
 #include "anfis/core/progress.h"
 #include "anfis/plant/fdi_validation.h"
@@ -78,9 +79,11 @@ void Run(const ValidateArgs& a) {
   std::printf("FDI closed-loop validation: %s (models %s, FDI %s)\n\n%s\n", a.spec.c_str(),
               spec.models_dir.c_str(), spec.fdi_path.c_str(), sum.Table().c_str());
   for (const std::string& line : sum.FailureLines()) std::printf("%s\n", line.c_str());
-  std::printf("%s: %d failure(s), %.1f s", sum.passed ? "passed" : "FAILED", sum.failures,
-              sum.time_s);
-  if (sum.random_days_run) std::printf(" (random days %.1f s)", sum.random_days.time_s);
+  std::printf("%s: %d failure(s), %s s", sum.passed ? "passed" : "FAILED", sum.failures,
+              FormatFixedPrintf(sum.time_s, 1).c_str());
+  if (sum.random_days_run) {
+    std::printf(" (random days %s s)", FormatFixedPrintf(sum.random_days.time_s, 1).c_str());
+  }
   std::printf("\n");
 
   if (!a.junit.empty()) WriteFileAtomically(a.junit, sum.JUnitXml("anfis.validate"));
