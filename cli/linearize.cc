@@ -73,10 +73,10 @@ void RegisterLinearize(CLI::App& app) {
     std::printf("eqs. (2)-(4): dX/dt = A X + B U, U = [u1 u2 1], Y = C X\n");
     std::printf("%s\n%s\n%s\n", FormatMatrix("A", m.A).c_str(), FormatMatrix("B", m.B).c_str(),
                 FormatMatrix("C", m.C).c_str());
-    std::printf(
-        "time constants: T12 = %.3f s  T12' = %.3f s  T23 = %.3f s  T23' = %.3f s  "
-        "T3 = %.3f s\n",
-        m.T12, m.T12p, m.T23, m.T23p, m.T3);
+    const auto t = [](double v) { return FormatFixedPrintf(v, 3); };
+    std::printf("time constants: T12 = %s s  T12' = %s s  T23 = %s s  T23' = %s s  T3 = %s s\n",
+                t(m.T12).c_str(), t(m.T12p).c_str(), t(m.T23).c_str(), t(m.T23p).c_str(),
+                t(m.T3).c_str());
     if (args->design) std::printf("\n%s\n", design.BriefReport().c_str());
   });
 }
