@@ -124,7 +124,7 @@ TEST(FormatMaxDigitsTest, FloatIsPrintf9gOfTheFloatAndRoundTripsAsFloat) {
   EXPECT_EQ(FormatMaxDigits(1.0f), "1");
   std::mt19937 rng(7);
   for (int i = 0; i < 20000; ++i) {
-    const std::uint32_t bits = rng();
+    const auto bits = static_cast<std::uint32_t>(rng());
     float f;
     std::memcpy(&f, &bits, sizeof f);
     if (!std::isfinite(f)) continue;
