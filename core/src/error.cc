@@ -1,5 +1,6 @@
 #include "anfis/core/error.h"
 
+#include <locale>
 #include <utility>
 
 namespace anfis {
@@ -17,6 +18,9 @@ namespace internal {
 
 CheckFailure::CheckFailure(const char* file, int line, const char* condition)
     : where_(std::string(file) + ":" + std::to_string(line)) {
+  // Numbers streamed into the message print as in the C locale, whatever the global locale
+  // (number_format.h); the stream copies the global one when it is made.
+  stream_.imbue(std::locale::classic());
   stream_ << "internal check failed (" << condition << ")";
 }
 

@@ -293,6 +293,19 @@ TEST(LocaleTest, AGlobalCppLocaleWithADecimalCommaAndGroupingChangesNothing) {
   EXPECT_EQ(forms, kCLocaleForms);
 }
 
+TEST(LocaleTest, CheckMessagesPrintNumbersAsTheCLocaleDoes) {
+  const std::locale comma(std::locale::classic(), new CommaPunct);
+  const std::locale previous = std::locale::global(comma);
+  std::string message;
+  try {
+    ANFIS_CHECK(false) << "value " << 1234.5;
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  std::locale::global(previous);
+  EXPECT_NE(message.find("value 1234.5"), std::string::npos) << message;
+}
+
 TEST(LocaleTest, ACLocaleWithADecimalCommaChangesNothingWhereOneIsInstalled) {
   // Not every machine has such a locale; where none is installed, the test above (which always
   // runs) is what can be tested, and this one checks that the C locale is in force.
