@@ -6,6 +6,7 @@ anfis_add_library(anfis_core
     src/util/atomic_file.cc
     src/util/error.cc
     src/util/json_cursor.cc
+    src/util/number_format.cc
     src/util/random.cc
     src/util/version.cc
     src/model/anfis_model.cc

@@ -1,5 +1,7 @@
 # The host-side model (core/): one suite per concept.
-# util/: the JSON cursor (errors with the JSON pointer).
+# util/: the one number formatter (locale-independent, round trips); the JSON cursor (errors
+# with the JSON pointer).
+anfis_add_test(core_number_format_test SOURCES number_format_test.cc DEPS anfis_core)
 anfis_add_test(core_json_cursor_test SOURCES json_cursor_test.cc DEPS anfis_core anfis_test_support)
 # model/: the ANFIS model type and its JSON format; observer specs, series-parallel data and
 # free-run evaluation.

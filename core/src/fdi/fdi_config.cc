@@ -4,12 +4,12 @@
 #include <cmath>
 #include <cstdint>
 #include <iterator>
-#include <sstream>
 #include <vector>
 
 #include "anfis/core/util/atomic_file.h"
 #include "anfis/core/util/error.h"
 #include "anfis/core/util/json_cursor.h"
+#include "anfis/core/util/number_format.h"
 
 namespace anfis {
 
@@ -27,13 +27,6 @@ constexpr long long kMaxCount = 0xffffffffLL;  // persistence and hold-off count
 // Keys of the root that are not FDI parameters (runtime::FdiParameters) but the host's.
 const char* const kHostKeys[] = {"schema", "description", "sample_time_s", "band_cm",
                                  "calibration"};
-
-std::string FormatNumber(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 // The parts of a field's JSON pointer ("/mmo/thresholds_cm/#/a" -> mmo, thresholds_cm, #, a).
 std::vector<std::string> PathTokens(const char* path) {
@@ -162,9 +155,9 @@ double ReadElement(const JsonCursor& root, const FdiParamField& f, std::size_t i
   Locate(root, f, check.i, check.j, &c);
   const double v = runtime::FdiParamValue(p, check.field, check.i, check.j);
   const bool count = f.kind == FdiFieldKind::kCount;
-  const std::string value = count ? std::to_string(static_cast<long long>(v)) : FormatNumber(v);
+  const std::string value = count ? std::to_string(static_cast<long long>(v)) : FormatMaxDigits(v);
   const auto bound = [count](double b) {
-    return count ? std::to_string(static_cast<long long>(b)) : FormatNumber(b);
+    return count ? std::to_string(static_cast<long long>(b)) : FormatMaxDigits(b);
   };
   switch (check.problem) {
     case runtime::FdiParamProblem::kRepeated:
@@ -173,7 +166,7 @@ double ReadElement(const JsonCursor& root, const FdiParamField& f, std::size_t i
     case runtime::FdiParamProblem::kNotAbove: {
       const FdiParamField& other = runtime::FdiParamFieldOf(f.above);
       c.Fail("must be > " + PathTokens(other.path).back() + " (" +
-             std::to_string(runtime::FdiParamValue(p, f.above, check.i, check.j)) + ")");
+             FormatFixedPrintf(runtime::FdiParamValue(p, f.above, check.i, check.j), 6) + ")");
     }
     case runtime::FdiParamProblem::kNotFinite:
       c.Fail("number is not finite");
