@@ -145,15 +145,54 @@ void AssignFromDouble(M* m, double v) {
   }
 }
 
+// The type a member is range-checked in: its own for reals (a float FDI compares in float, so
+// firmware needs no software double arithmetic), a 64-bit integer for counts and slots, int for
+// flags and enums. Every bound of the list converts exactly (small integers, or infinity for a
+// real).
+template <typename M, typename = void>
+struct CompareAs {
+  using type = M;
+};
 template <typename M>
-FdiParamProblem ValueProblem(M v, double lo, double hi, bool lo_open) {
+struct CompareAs<M, std::enable_if_t<std::is_enum<M>::value>> {
+  using type = int;
+};
+template <typename M>
+struct CompareAs<M, std::enable_if_t<std::is_integral<M>::value && !std::is_same<M, bool>::value>> {
+  using type = long long;
+};
+template <>
+struct CompareAs<bool> {
+  using type = int;
+};
+
+template <typename M, typename C>
+FdiParamProblem ValueProblem(M v, C lo, C hi, bool lo_open) {
   if constexpr (std::is_floating_point<M>::value) {
     if (!IsFinite(v)) return FdiParamProblem::kNotFinite;
   }
-  const double d = static_cast<double>(v);
-  if (lo_open ? !(d > lo) : !(d >= lo)) return FdiParamProblem::kBelowMin;
-  if (!(d <= hi)) return FdiParamProblem::kAboveMax;
+  const C c = static_cast<C>(v);
+  if (lo_open ? !(c > lo) : !(c >= lo)) return FdiParamProblem::kBelowMin;
+  if (!(c <= hi)) return FdiParamProblem::kAboveMax;
   return FdiParamProblem::kOk;
+}
+
+// A real parameter in the FDI's own scalar type (the "above" checks compare reals only).
+template <typename T>
+T RealParamValue(const FdiParameters<T>& p, FdiParam id, std::size_t i, std::size_t j) {
+  (void)i;
+  (void)j;
+  switch (id) {
+#define ANFIS_FDI_X(id, path, member, d0, d1, kind, ...)                      \
+  case FdiParam::id:                                                          \
+    if constexpr (FdiFieldKind::kind == FdiFieldKind::kReal) return p.member; \
+    break;
+    ANFIS_FDI_PARAMETER_FIELDS(ANFIS_FDI_X)
+#undef ANFIS_FDI_X
+    case FdiParam::kNone:
+      break;
+  }
+  return T(0);
 }
 
 constexpr FdiParamCheck Refused(FdiParam id, std::size_t i, std::size_t j, FdiParamProblem why,
@@ -187,28 +226,41 @@ void SetFdiParamValue(FdiParameters<T>* p, FdiParam id, std::size_t i, std::size
 // element of every field in its range (fdi_fields.h), the MMO slots distinct, u_max above u_min,
 // and the rewind within max_rewind (the FdiSystem's MaxRewind). Returns the first refused element,
 // in the order of the list; ok() when there is none.
+// The repeated-slot check below reads mmo_observer, the one slot field of the list.
+#define ANFIS_FDI_X(id, path, member, d0, d1, kind, ...) \
+  +(FdiFieldKind::kind == FdiFieldKind::kSlot ? 1 : 0)
+static_assert(0 ANFIS_FDI_PARAMETER_FIELDS(ANFIS_FDI_X) == 1,
+              "CheckFdiParameters knows one slot field, mmo_observer");
+#undef ANFIS_FDI_X
+
 template <typename T>
 FdiParamCheck CheckFdiParameters(const FdiParameters<T>& p,
                                  std::size_t max_rewind = kFdiMaxRewindSamples) {
   using fdi_internal::Refused;
-#define ANFIS_FDI_X(id, path, member, d0, d1, kind, lo, hi, flags, def, above, comment)            \
-  for (std::size_t i = 0; i < (d0); ++i) {                                                         \
-    for (std::size_t j = 0; j < (d1); ++j) {                                                       \
-      const FdiParamProblem why =                                                                  \
-          fdi_internal::ValueProblem(p.member, double(lo), double(hi), ((flags)&kFdiLoOpen) != 0); \
-      if (why != FdiParamProblem::kOk) return Refused(FdiParam::id, i, j, why);                    \
-      if (FdiFieldKind::kind == FdiFieldKind::kSlot) {                                             \
-        for (std::size_t k = 0; k < i; ++k) {                                                      \
-          if (FdiParamValue(p, FdiParam::id, k, j) == static_cast<double>(p.member)) {             \
-            return Refused(FdiParam::id, i, j, FdiParamProblem::kRepeated, k);                     \
-          }                                                                                        \
-        }                                                                                          \
-      }                                                                                            \
-      if (FdiParam::above != FdiParam::kNone &&                                                    \
-          !(static_cast<double>(p.member) > FdiParamValue(p, FdiParam::above, i, j))) {            \
-        return Refused(FdiParam::id, i, j, FdiParamProblem::kNotAbove);                            \
-      }                                                                                            \
-    }                                                                                              \
+#define ANFIS_FDI_X(id, path, member, d0, d1, kind, lo, hi, flags, def, above, comment) \
+  for (std::size_t i = 0; i < (d0); ++i) {                                              \
+    for (std::size_t j = 0; j < (d1); ++j) {                                            \
+      using M = std::decay_t<decltype(p.member)>;                                       \
+      using C = typename fdi_internal::CompareAs<M>::type;                              \
+      constexpr C kLo = static_cast<C>(lo);                                             \
+      constexpr C kHi = static_cast<C>(hi);                                             \
+      const FdiParamProblem why =                                                       \
+          fdi_internal::ValueProblem(p.member, kLo, kHi, ((flags)&kFdiLoOpen) != 0);    \
+      if (why != FdiParamProblem::kOk) return Refused(FdiParam::id, i, j, why);         \
+      if constexpr (FdiFieldKind::kind == FdiFieldKind::kSlot) {                        \
+        for (std::size_t k = 0; k < i; ++k) {                                           \
+          if (p.mmo_observer[k] == p.mmo_observer[i]) {                                 \
+            return Refused(FdiParam::id, i, j, FdiParamProblem::kRepeated, k);          \
+          }                                                                             \
+        }                                                                               \
+      }                                                                                 \
+      if constexpr (FdiParam::above != FdiParam::kNone) {                               \
+        if (!(static_cast<T>(p.member) >                                                \
+              fdi_internal::RealParamValue(p, FdiParam::above, i, j))) {                \
+          return Refused(FdiParam::id, i, j, FdiParamProblem::kNotAbove);               \
+        }                                                                               \
+      }                                                                                 \
+    }                                                                                   \
   }
   ANFIS_FDI_PARAMETER_FIELDS(ANFIS_FDI_X)
 #undef ANFIS_FDI_X
