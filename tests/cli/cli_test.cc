@@ -1,7 +1,6 @@
 // The `anfis` binary end to end: exit codes (0 ok, 1 failure, 2 usage), error messages that say
 // where, files written completely or not at all, reproducible output.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,6 +11,7 @@
 
 #include "anfis/core/log/log.h"
 #include "anfis/core/util/atomic_file.h"
+#include "support/cli_runner.h"
 
 namespace anfis {
 namespace {
@@ -24,29 +24,15 @@ struct Result {
   std::string err;
 };
 
-class CliTest : public ::testing::Test {
+// The shared runner (tests/support/cli_runner.h) with this suite's names: Run(args) is
+// `anfis <args>`, Path(name) a file in the test's own folder.
+class CliTest : public ::anfis::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("anfis_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+  CliTest() : ::anfis::CliTest("anfis_cli_test_") {}
+  Result Run(const std::string& args) const {
+    const CliOutcome o = Anfis(args);
+    return {o.exit_code, o.out, o.err};
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result Run(const std::string& args) {
-    const std::string out = (dir_ / "stdout").string(), err = (dir_ / "stderr").string();
-    const std::string cmd = std::string(ANFIS_CLI) + " " + args + " >" + out + " 2>" + err;
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadFile(out);
-    r.err = ReadFile(err);
-    return r;
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
 };
 
 TEST_F(CliTest, HelpAndUsageErrors) {

@@ -18,7 +18,7 @@ target_compile_definitions(codegen_emitter_test PRIVATE
 add_dependencies(codegen_emitter_test codegen_fdi_double)
 
 # `anfis emit` end to end: exit codes, messages, nothing written on errors.
-anfis_add_test(codegen_emit_cli_test SOURCES emit_cli_test.cc DEPS anfis_core)
+anfis_add_test(codegen_emit_cli_test SOURCES emit_cli_test.cc DEPS anfis_core anfis_test_support)
 target_compile_definitions(codegen_emit_cli_test PRIVATE ANFIS_CLI="$<TARGET_FILE:anfis>")
 add_dependencies(codegen_emit_cli_test anfis)
 

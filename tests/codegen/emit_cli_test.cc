@@ -1,14 +1,13 @@
 // `anfis emit` end to end: the default run writes the golden files, and every bad input (option,
 // missing or wrong model) exits with 1 and a message that says where, writing nothing.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include "anfis/core/util/atomic_file.h"
+#include "support/cli_runner.h"
 
 namespace anfis {
 namespace {
@@ -20,26 +19,15 @@ struct Result {
   std::string err;
 };
 
-class EmitCliTest : public ::testing::Test {
+// The shared runner (tests/support/cli_runner.h), each test in its own folder.
+class EmitCliTest : public CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("anfis_emit_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  EmitCliTest() : CliTest("anfis_emit_cli_") {}
 
   // Runs `anfis emit <args> --out <dir>/out`.
-  Result Emit(const std::string& args) {
-    const std::string err = (dir_ / "stderr").string();
-    const std::string cmd =
-        std::string(ANFIS_CLI) + " emit " + args + " --out " + Out() + " >/dev/null 2>" + err;
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = ReadFile(err);
-    return r;
+  Result Emit(const std::string& args) const {
+    const CliOutcome o = Anfis("emit " + args + " --out " + Out());
+    return {o.exit_code, o.err};
   }
   std::string Out() const { return (dir_ / "out").string(); }
   bool NothingWritten() const { return !fs::exists(dir_ / "out") || fs::is_empty(dir_ / "out"); }
@@ -59,8 +47,6 @@ class EmitCliTest : public ::testing::Test {
     }
     return models.string();
   }
-
-  fs::path dir_;
 };
 
 TEST_F(EmitCliTest, DefaultRunWritesTheGoldenFiles) {
