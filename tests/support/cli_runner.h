@@ -1,6 +1,6 @@
 // Test support for end-to-end tests of the `anfis` binary (ANFIS_CLI, set by CMake): a fixture
-// with a fresh folder per test, removed afterwards, that runs the binary with arguments and keeps
-// its exit code, stdout and stderr. Run from the source tree, as CTest does.
+// with a fresh folder per test (ScratchDirTest), removed afterwards, that runs the binary with
+// arguments and keeps its exit code, stdout and stderr. Run from the source tree, as CTest does.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "anfis/core/util/atomic_file.h"
+#include "support/scratch_dir.h"
 
 namespace anfis {
 
@@ -22,17 +23,9 @@ struct CliOutcome {
   std::string err;
 };
 
-class CliTest : public ::testing::Test {
+class CliTest : public test::ScratchDirTest {
  protected:
-  explicit CliTest(std::string prefix) : prefix_(std::move(prefix)) {}
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           (prefix_ + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  explicit CliTest(std::string prefix) : test::ScratchDirTest(std::move(prefix)) {}
 
   // `anfis <args>` (args as the shell reads them).
   CliOutcome Anfis(const std::string& args) const {
@@ -46,11 +39,6 @@ class CliTest : public ::testing::Test {
     return o;
   }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  std::filesystem::path dir_;
-
- private:
-  std::string prefix_;
 };
 
 }  // namespace anfis
