@@ -24,9 +24,6 @@ ActuatorFault ParseAlarm(const JsonCursor& c) {
   return ActuatorFault::kNone;
 }
 
-// Hours in messages; a negative figure (a bad min_hours) reads "-", as in the validator's table.
-std::string Hours(double v) { return v < 0 ? "-" : FormatFixedPrintf(v, 2); }
-
 RandomDaysSpec ParseRandomDays(const JsonCursor& j, const plant::Scenario& base) {
   j.RequireObject();
   j.RejectUnknownKeys({"count", "seed", "max_days_with_alarm"});
@@ -113,8 +110,9 @@ ValidationSpec LoadValidationSpec(const std::string& path) {
     }
     spec.campaign_min_hours = c.NumberOr("min_hours", spec.campaign_min_hours);
     if (spec.campaign.duration_s / 3600.0 < spec.campaign_min_hours) {
-      c["scenario"].Fail("the campaign lasts " + Hours(spec.campaign.duration_s / 3600.0) +
-                         " h, min_hours is " + Hours(spec.campaign_min_hours));
+      c["scenario"].Fail("the campaign lasts " +
+                         FormatFixedPrintf(spec.campaign.duration_s / 3600.0, 2) +
+                         " h, min_hours is " + FormatFixedPrintf(spec.campaign_min_hours, 2));
     }
     if (c.Has("random_days")) spec.random_days = ParseRandomDays(c["random_days"], spec.campaign);
   }
