@@ -5,4 +5,5 @@ anfis_add_library(anfis_report
     src/junit.cc
     src/plot.cc
     src/progress.cc
+    src/statistics.cc
   DEPS anfis_core)

@@ -2,3 +2,4 @@
 anfis_add_test(report_progress_test SOURCES progress_test.cc DEPS anfis_report)
 anfis_add_test(report_plot_test SOURCES plot_test.cc DEPS anfis_report)
 anfis_add_test(report_junit_test SOURCES junit_test.cc DEPS anfis_report)
+anfis_add_test(report_statistics_test SOURCES statistics_test.cc DEPS anfis_report)
