@@ -2,6 +2,7 @@
 # Markdown (docs/architecture.md).
 anfis_add_library(anfis_report
   SOURCES
+    src/html.cc
     src/junit.cc
     src/plot.cc
     src/progress.cc
