@@ -22,36 +22,19 @@
 #include "anfis/core/util/error.h"
 #include "anfis/core/util/number_format.h"
 #include "anfis/runtime/membership.h"
+#include "gnuplot_text.h"
 
 extern char** environ;
 
 namespace anfis {
 namespace {
 
-// Line colours of successive curves: distinct on screen and in grey-scale print.
-constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
-                                    "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
-constexpr size_t kNumColours = sizeof(kColours) / sizeof(kColours[0]);
+using report_internal::kNumColours;
+using report_internal::kTitleBandPx;
+using report_internal::Quote;
+
 // Above this many curves a key hides the panel; the title gives the count instead.
 constexpr size_t kMaxKeyEntries = 12;
-// Height of the band above the panels that holds the overall title, in pixels.
-constexpr int kTitleBandPx = 40;
-
-// A gnuplot single-quoted string: no escapes are interpreted inside, '' is one quote. Control
-// characters would end the command, so they become blanks.
-std::string Quote(const std::string& text) {
-  std::string out = "'";
-  for (const char ch : text) {
-    if (ch == '\'') {
-      out += "''";
-    } else if (static_cast<unsigned char>(ch) < 0x20) {
-      out += ' ';
-    } else {
-      out += ch;
-    }
-  }
-  return out + "'";
-}
 
 std::string Lower(std::string text) {
   for (char& ch : text) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
@@ -68,19 +51,9 @@ void ValidateOptions(const PlotOptions& options) {
   if (!options.IsValid(&error)) throw Error("PlotOptions", error);
 }
 
-// Settings shared by every picture: a white page, a light grid, curves that survive scaling.
+// The shared settings, then a column of `panels` panels under one title.
 std::string CommonPreamble(size_t panels, const std::string& title) {
-  std::string s;
-  s += "set encoding utf8\n";
-  s += "set termoption noenhanced\n";
-  s += "set style line 100 lc rgb '#d9d9d9' lw 1 dt 1\n";
-  s += "set grid xtics ytics ls 100\n";
-  s += "set border 3 lw 1\n";
-  s += "set tics nomirror out scale 0.6\n";
-  s += "set linetype cycle " + std::to_string(kNumColours) + "\n";
-  for (size_t k = 0; k < kNumColours; ++k) {
-    s += "set linetype " + std::to_string(k + 1) + " lc rgb '" + kColours[k] + "' lw 2 dt 1\n";
-  }
+  std::string s = report_internal::StylePreamble();
   s += "set lmargin 11\n";
   s += "set multiplot layout " + std::to_string(panels) + ",1 title " + Quote(title) +
        " font ',13'\n";
