@@ -7,4 +7,5 @@ anfis_add_library(anfis_report
     src/plot.cc
     src/progress.cc
     src/statistics.cc
+    src/summary_plots.cc
   DEPS anfis_core)
