@@ -1,4 +1,4 @@
-# What people read (report/): progress output and summary tables, gnuplot pictures.
+# What people read (report/): progress output and summary tables, gnuplot pictures, statistics, HTML.
 anfis_add_test(report_progress_test SOURCES progress_test.cc DEPS anfis_report)
 anfis_add_test(report_plot_test SOURCES plot_test.cc DEPS anfis_report)
 anfis_add_test(report_junit_test SOURCES junit_test.cc DEPS anfis_report)
