@@ -82,15 +82,19 @@ const char* SensorFaultName(SensorFault f) {
       return "bias";
     case SensorFault::kStuck:
       return "stuck";
+    case SensorFault::kDrift:
+      return "drift";
   }
   return "none";
 }
 
 SensorFault ParseSensorFault(const std::string& name) {
-  for (SensorFault f : {SensorFault::kNone, SensorFault::kBias, SensorFault::kStuck}) {
+  for (SensorFault f :
+       {SensorFault::kNone, SensorFault::kBias, SensorFault::kStuck, SensorFault::kDrift}) {
     if (name == SensorFaultName(f)) return f;
   }
-  throw Error("sensor fault", "unknown fault \"" + name + "\" (expected none, bias or stuck)");
+  throw Error("sensor fault",
+              "unknown fault \"" + name + "\" (expected none, bias, stuck or drift)");
 }
 
 bool SimulatorOptions::IsValid(std::string* error) const {
@@ -236,7 +240,13 @@ Sample Simulator::Step(double u1_cmd_pct, double u2_cmd_pct) {
 double Simulator::ReadSensor(int i, double noise) const {
   const SensorOptions& o = options_.sensors[i];
   double r = h_[i] + o.bias_cm + o.noise_std_cm * noise;
-  if (sensor_fault_[i] == SensorFault::kBias) r += sensor_fault_bias_[i];
+  if (sensor_fault_[i] == SensorFault::kBias) r += sensor_fault_value_[i];
+  if (sensor_fault_[i] == SensorFault::kDrift) {
+    // Elapsed time from the sample count, so that hours of drift carry no summed rounding.
+    const double elapsed_s =
+        static_cast<double>(steps_ - sensor_fault_step_[i]) * options_.sample_time_s;
+    r += sensor_fault_value_[i] * elapsed_s;
+  }
   if (o.quantize) {
     // The transmitter's 4-20 mA covers 0..span; the ADC resolves it in 2^bits - 1 steps.
     const double step = o.span_cm / (std::ldexp(1.0, o.adc_bits) - 1.0);
@@ -287,11 +297,13 @@ void Simulator::SetExtraInflow(int tank, double q_cm3_s) {
   disturbance_.extra_inflow_cm3_s[tank] = q_cm3_s;
 }
 
-void Simulator::InjectSensorFault(int sensor, SensorFault fault, double bias_cm) {
+void Simulator::InjectSensorFault(int sensor, SensorFault fault, double value) {
   CheckIndex(sensor, "sensor");
-  ANFIS_CHECK(std::isfinite(bias_cm)) << "sensor fault bias must be finite";
+  ANFIS_CHECK(std::isfinite(value)) << "sensor fault bias or drift rate must be finite";
   sensor_fault_[sensor] = fault;
-  sensor_fault_bias_[sensor] = fault == SensorFault::kBias ? bias_cm : 0.0;
+  const bool sized = fault == SensorFault::kBias || fault == SensorFault::kDrift;
+  sensor_fault_value_[sensor] = sized ? value : 0.0;
+  sensor_fault_step_[sensor] = steps_;
 }
 
 }  // namespace anfis::plant

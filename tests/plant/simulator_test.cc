@@ -374,6 +374,51 @@ TEST(Sensors, BiasFaultShiftsAndStuckFaultHolds) {
   EXPECT_EQ(sim.Measure()[2], s.h[2]);
 }
 
+TEST(Sensors, DriftFaultGrowsLinearlyFromZeroAtTheFaultInstant) {
+  const PlantParameters p = Default();
+  SimulatorOptions o;
+  o.sample_time_s = 0.5;
+  Simulator sim(p, o, {30, 25, 20}, 0, 0);
+  for (int k = 0; k < 7; ++k) sim.Step(20, 10);
+  const double t0 = sim.time_s();           // 3.5 s
+  const double rate = 0.01, fall = -0.004;  // cm/s, either sign
+  sim.InjectSensorFault(0, SensorFault::kDrift, rate);
+  sim.InjectSensorFault(2, SensorFault::kDrift, fall);
+  const Levels at_fault = sim.Measure();  // no offset yet at the fault instant
+  EXPECT_EQ(at_fault[0], sim.levels()[0]);
+  EXPECT_EQ(at_fault[2], sim.levels()[2]);
+  for (int k = 0; k < 120; ++k) {
+    const Sample s = sim.Step(20, 10);
+    EXPECT_EQ(s.y[0], s.h[0] + rate * (s.t_s - t0)) << "t = " << s.t_s;
+    EXPECT_EQ(s.y[1], s.h[1]);
+    EXPECT_EQ(s.y[2], s.h[2] + fall * (s.t_s - t0)) << "t = " << s.t_s;
+  }
+  EXPECT_NEAR(sim.Measure()[0] - sim.levels()[0], rate * 60.0, 1e-12);  // 120 samples of 0.5 s
+  // A new drift restarts from 0 at its own instant; kNone clears it.
+  const double t1 = sim.time_s();
+  sim.InjectSensorFault(0, SensorFault::kDrift, -rate);
+  Sample s;
+  for (int k = 0; k < 10; ++k) s = sim.Step(20, 10);
+  EXPECT_EQ(s.y[0], s.h[0] - rate * (s.t_s - t1));
+  sim.InjectSensorFault(0, SensorFault::kNone);
+  EXPECT_EQ(sim.Measure()[0], sim.levels()[0]);
+  EXPECT_THROW(sim.InjectSensorFault(1, SensorFault::kDrift, std::nan("")), Error);
+}
+
+TEST(Sensors, DriftOverHoursIsCountedInSamplesNotSummed) {
+  // 0.1 s is not a binary fraction: summing it 36000 times would drift by many ulps; the offset
+  // is rate * (k Ts) from the sample count instead.
+  SimulatorOptions o;
+  o.sample_time_s = 0.1;
+  o.substeps = 1;
+  Simulator sim(Default(), o, {30, 25, 20}, 0, 0);
+  sim.InjectSensorFault(1, SensorFault::kDrift, 0.002);
+  Sample s;
+  for (int k = 0; k < 36000; ++k) s = sim.Step(30, 10);
+  EXPECT_EQ(s.t_s, 36000 * 0.1);
+  EXPECT_EQ(s.y[1], s.h[1] + 0.002 * (36000 * 0.1));
+}
+
 std::vector<double> Readings(std::uint64_t seed) {
   SimulatorOptions o;
   o.seed = seed;
@@ -423,8 +468,12 @@ TEST(ValveFaultNames, RoundTrip) {
     EXPECT_EQ(ParseValveFault(ValveFaultName(f)), f);
   }
   EXPECT_THROW(ParseValveFault("stuck"), Error);
-  EXPECT_EQ(ParseSensorFault("stuck"), SensorFault::kStuck);
-  EXPECT_THROW(ParseSensorFault("drift"), Error);
+  for (SensorFault f :
+       {SensorFault::kNone, SensorFault::kBias, SensorFault::kStuck, SensorFault::kDrift}) {
+    EXPECT_EQ(ParseSensorFault(SensorFaultName(f)), f);
+  }
+  EXPECT_STREQ(SensorFaultName(SensorFault::kDrift), "drift");
+  EXPECT_THROW(ParseSensorFault("ramp"), Error);
 }
 
 }  // namespace

@@ -16,11 +16,11 @@
 // observers see is 0 and the loop current reads 0 mA. With pump P1 off (interlock) nothing flows
 // through CV1 whatever its position.
 //
-// Sensors: reading = level + bias (+ fault bias) + seeded Gaussian noise (one anfis::Random
-// stream per sensor, Random::Derive(seed, sensor)), optionally quantised by the 4-20 mA / ADC
-// chain: rounded to the ADC step span/(2^bits - 1) and clamped to [0, span]. Every Measure()
-// draws one normal per sensor whatever the faults, so a fault never shifts the noise of later
-// samples. A run is reproducible bit for bit. Tanks and sensors are indexed 0..2 here.
+// Sensors: reading = level + bias (+ a fault's bias or drift offset) + seeded Gaussian noise (one
+// anfis::Random stream per sensor, Random::Derive(seed, sensor)), optionally quantised by the
+// 4-20 mA / ADC chain: rounded to the ADC step span/(2^bits - 1) and clamped to [0, span]. Every
+// Measure() draws one normal per sensor whatever the faults, so a fault never shifts the noise of
+// later samples. A run is reproducible bit for bit. Tanks and sensors are indexed 0..2 here.
 #pragma once
 
 #include <array>
@@ -50,8 +50,9 @@ enum class SensorFault {
   kNone,
   kBias,   // an extra offset from the fault instant on
   kStuck,  // the reading holds its last value
+  kDrift,  // an extra offset growing linearly from 0 at the fault instant (a drifting transmitter)
 };
-const char* SensorFaultName(SensorFault f);             // "none", "bias", "stuck"
+const char* SensorFaultName(SensorFault f);             // "none", "bias", "stuck", "drift"
 SensorFault ParseSensorFault(const std::string& name);  // throws Error on an unknown name
 
 struct ValveOptions {
@@ -123,8 +124,11 @@ class Simulator {
   void SetInterlock(bool isolate_cv1);            // true: pump P1 off, no flow through CV1
   void SetDrain(int tank, bool open);             // tank 0..2 (V5..V7)
   void SetExtraInflow(int tank, double q_cm3_s);  // >= 0, replaces the previous value
-  // Sensor 0..2. kBias adds `bias_cm` from now on, kStuck holds the last reading, kNone clears.
-  void InjectSensorFault(int sensor, SensorFault fault, double bias_cm = 0.0);
+  // Sensor 0..2, from now on (time t0 = time_s()); a new fault replaces the sensor's previous one.
+  // `value` (finite) is the fault's size: kBias adds `value` cm; kDrift adds value * (t - t0) cm,
+  // `value` in cm/s of either sign, with t - t0 counted in whole samples (no accumulated
+  // rounding); kStuck holds the last reading and kNone clears (both ignore `value`).
+  void InjectSensorFault(int sensor, SensorFault fault, double value = 0.0);
 
   // What the observers see of a u1 command and the loop current that carries it, given the
   // current fault state (also reported in Sample for the command of each Step()).
@@ -166,7 +170,8 @@ class Simulator {
   std::array<Random, 3> noise_{Random(1), Random(2), Random(3)};
   std::array<SensorFault, 3> sensor_fault_{SensorFault::kNone, SensorFault::kNone,
                                            SensorFault::kNone};
-  std::array<double, 3> sensor_fault_bias_{0, 0, 0};
+  std::array<double, 3> sensor_fault_value_{0, 0, 0};    // kBias: cm; kDrift: cm/s; else 0
+  std::array<long long, 3> sensor_fault_step_{0, 0, 0};  // steps_ at the fault instant
   Levels last_reading_{0, 0, 0};
 };
 
