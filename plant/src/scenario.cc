@@ -141,6 +141,7 @@ bool Scenario::IsValid(std::string* error) const {
     if (i > 0 && e.t_s < events[i - 1].t_s) return fail(at + "events must be in time order");
     if (e.index < 0 || e.index > 2) return fail(at + "tank or sensor index must be 0..2");
     if (!std::isfinite(e.bias_cm)) return fail(at + "bias_cm must be finite");
+    if (!std::isfinite(e.rate_cm_s)) return fail(at + "rate_cm_s must be finite");
     if (!(std::isfinite(e.q_cm3_s) && e.q_cm3_s >= 0)) return fail(at + "q_cm3_s must be >= 0");
     if (e.type == EventType::kReconfigure && c.mode != ControlMode::kClosedLoop) {
       return fail(at + "reconfigure needs control mode closed_loop");
@@ -221,14 +222,19 @@ ScenarioEvent ParseEvent(const JsonCursor& j, double duration_s) {
         ParseValveFault(j["fault"].Choice({"none", "stuck_at_minimum", "stuck_at_maximum",
                                            "stuck_at_last_position", "controller_failure"}));
   } else if (type == "sensor_fault") {
-    j.RejectUnknownKeys({"t_s", "type", "sensor", "fault", "bias_cm"});
+    j.RejectUnknownKeys({"t_s", "type", "sensor", "fault", "bias_cm", "rate_cm_s"});
     e.type = EventType::kSensorFault;
     e.index = ParseTank(j["sensor"]);
-    e.sensor_fault = ParseSensorFault(j["fault"].Choice({"none", "bias", "stuck"}));
+    e.sensor_fault = ParseSensorFault(j["fault"].Choice({"none", "bias", "stuck", "drift"}));
     if (e.sensor_fault == SensorFault::kBias) {
       e.bias_cm = j["bias_cm"].Number();
     } else if (j.Has("bias_cm")) {
       j["bias_cm"].Fail("bias_cm applies only to fault \"bias\"");
+    }
+    if (e.sensor_fault == SensorFault::kDrift) {
+      e.rate_cm_s = j["rate_cm_s"].Number();
+    } else if (j.Has("rate_cm_s")) {
+      j["rate_cm_s"].Fail("rate_cm_s applies only to fault \"drift\"");
     }
   } else if (type == "drain") {
     j.RejectUnknownKeys({"t_s", "type", "tank", "open"});
@@ -464,7 +470,8 @@ bool ApplyPlantEvent(const ScenarioEvent& e, Simulator* sim) {
       sim->InjectValveFault(e.valve_fault);
       return true;
     case EventType::kSensorFault:
-      sim->InjectSensorFault(e.index, e.sensor_fault, e.bias_cm);
+      sim->InjectSensorFault(e.index, e.sensor_fault,
+                             e.sensor_fault == SensorFault::kDrift ? e.rate_cm_s : e.bias_cm);
       return true;
     case EventType::kDrain:
       sim->SetDrain(e.index, e.on);

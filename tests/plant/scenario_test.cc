@@ -123,6 +123,18 @@ TEST(ScenarioParse, ReadsEveryField) {
   EXPECT_TRUE(s.stop_on_overflow);
 }
 
+TEST(ScenarioParse, ReadsADriftFault) {
+  const Scenario s = Parse(
+      Minimal(R"("events": [{"t_s": 30, "type": "sensor_fault", "sensor": 2, "fault": "drift", )"
+              R"("rate_cm_s": -0.0125}])"));
+  ASSERT_EQ(s.events.size(), 1u);
+  EXPECT_EQ(s.events[0].type, EventType::kSensorFault);
+  EXPECT_EQ(s.events[0].sensor_fault, SensorFault::kDrift);
+  EXPECT_EQ(s.events[0].index, 1);
+  EXPECT_EQ(s.events[0].rate_cm_s, -0.0125);
+  EXPECT_EQ(s.events[0].bias_cm, 0);
+}
+
 TEST(ScenarioParse, PaperGainsApplyToBothLoopsUnlessU2IsGiven) {
   Scenario s = Parse(R"({"schema": "anfis.scenario/1", "name": "t", "duration_s": 10,
     "control": {"set_points": [{"t_s": 0, "h3_cm": 20}], "gains": "paper"}})");
@@ -221,6 +233,22 @@ TEST(ScenarioParse, BadInputNamesTheJsonPath) {
        "test.json: /events/0/bias_cm"},
       {event(R"({"t_s": 1, "type": "sensor_fault", "sensor": 1, "fault": "stuck", "bias_cm": 1})"),
        "test.json: /events/0/bias_cm"},
+      {event(R"({"t_s": 1, "type": "sensor_fault", "sensor": 1, "fault": "drift"})"),
+       "test.json: /events/0/rate_cm_s"},
+      {event(R"({"t_s": 1, "type": "sensor_fault", "sensor": 1, "fault": "drift", )"
+             R"("rate_cm_s": "fast"})"),
+       "test.json: /events/0/rate_cm_s"},
+      {event(R"({"t_s": 1, "type": "sensor_fault", "sensor": 1, "fault": "stuck", )"
+             R"("rate_cm_s": 0.01})"),
+       "test.json: /events/0/rate_cm_s"},
+      {event(R"({"t_s": 1, "type": "sensor_fault", "sensor": 1, "fault": "bias", "bias_cm": 1, )"
+             R"("rate_cm_s": 0.01})"),
+       "test.json: /events/0/rate_cm_s"},
+      {event(R"({"t_s": 1, "type": "sensor_fault", "sensor": 1, "fault": "drift", )"
+             R"("rate_cm_s": 0.01, "bias_cm": 1})"),
+       "test.json: /events/0/bias_cm"},
+      {event(R"({"t_s": 1, "type": "sensor_fault", "sensor": 1, "fault": "ramp"})"),
+       "test.json: /events/0/fault"},
       {event(R"({"t_s": 1, "type": "drain", "tank": 0, "open": true})"),
        "test.json: /events/0/tank"},
       {event(R"({"t_s": 1, "type": "drain", "tank": 1, "open": 1})"), "test.json: /events/0/open"},
@@ -268,6 +296,12 @@ TEST(ScenarioRun, InvalidScenarioBuiltInCodeIsAnError) {
   e.index = 3;
   s.events = {e};
   EXPECT_THROW(RunScenario(s), Error);
+  e.index = 0;
+  e.sensor_fault = SensorFault::kDrift;
+  e.rate_cm_s = std::nan("");
+  s.events = {e};
+  EXPECT_FALSE(s.IsValid(&why));
+  EXPECT_NE(why.find("rate_cm_s"), std::string::npos) << why;
 }
 
 TEST(ScenarioRun, SetPointThatNeedsMoreThanFullValveIsAnError) {
@@ -356,6 +390,27 @@ TEST(ScenarioTrace, RowsHoldMeasurementsAndTheCommandsSentAtThatTime) {
   // The command sent at t acts over [t, t + Ts): with no lag the position at t + Ts is it.
   EXPECT_EQ(At(log, "cv2_pos_pct", 11), At(log, "u2_cmd_pct", 10));
   EXPECT_EQ(At(log, "cv1_pos_pct", 11), At(log, "u1_cmd_pct", 10));
+}
+
+TEST(ScenarioTrace, SensorDriftGrowsFromTheSampleTheEventActsAt) {
+  Scenario s;
+  s.duration_s = 600;
+  ScenarioEvent drift;
+  drift.t_s = 20.5;  // acts from t = 21 s; the readings show it from 22 s on
+  drift.type = EventType::kSensorFault;
+  drift.sensor_fault = SensorFault::kDrift;
+  drift.index = 2;
+  drift.rate_cm_s = 0.01;
+  s.events = {drift};
+  const Log log = RunScenario(s);
+  for (double t = 0; t <= 21; t += 1) EXPECT_EQ(At(log, "h3_cm", t), At(log, "h3_true_cm", t));
+  for (double t = 21; t <= 600; t += 1) {
+    // Noise-free: the measured h3 is the true level plus rate * (t - 21 s), exactly.
+    EXPECT_EQ(At(log, "h3_cm", t), At(log, "h3_true_cm", t) + 0.01 * (t - 21)) << "t = " << t;
+    EXPECT_EQ(At(log, "h1_cm", t), At(log, "h1_true_cm", t));
+  }
+  // The loop acts on the drifting reading: the true h3 falls below the set point.
+  EXPECT_LT(At(log, "h3_true_cm", 600), 20.0 - 1.0) << At(log, "h3_true_cm", 600);
 }
 
 TEST(ScenarioTrace, IaeIsTheSampledIntegralOfTheH3Error) {

@@ -51,7 +51,7 @@ bool EndsWith(const std::string& s, const std::string& end) {
 bool SameEvent(const plant::ScenarioEvent& a, const plant::ScenarioEvent& b) {
   return a.t_s == b.t_s && a.type == b.type && a.index == b.index && a.on == b.on &&
          a.q_cm3_s == b.q_cm3_s && a.valve_fault == b.valve_fault &&
-         a.sensor_fault == b.sensor_fault && a.bias_cm == b.bias_cm;
+         a.sensor_fault == b.sensor_fault && a.bias_cm == b.bias_cm && a.rate_cm_s == b.rate_cm_s;
 }
 
 bool SameSchedule(const plant::Scenario& a, const plant::Scenario& b) {

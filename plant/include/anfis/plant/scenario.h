@@ -95,10 +95,11 @@ struct ScenarioEvent {
   EventType type = EventType::kValveFault;
   ValveFault valve_fault = ValveFault::kNone;     // kValveFault
   SensorFault sensor_fault = SensorFault::kNone;  // kSensorFault
-  int index = 0;       // tank (kDrain, kInflow) or sensor (kSensorFault), 0..2 (JSON: 1..3)
-  double bias_cm = 0;  // kSensorFault with kBias
-  bool on = true;      // kDrain: open; kInterlock: isolate CV1
-  double q_cm3_s = 0;  // kInflow
+  int index = 0;         // tank (kDrain, kInflow) or sensor (kSensorFault), 0..2 (JSON: 1..3)
+  double bias_cm = 0;    // kSensorFault with kBias
+  double rate_cm_s = 0;  // kSensorFault with kDrift: the offset's growth rate, either sign
+  bool on = true;        // kDrain: open; kInterlock: isolate CV1
+  double q_cm3_s = 0;    // kInflow
 };
 
 struct InitialCondition {
