@@ -11,11 +11,13 @@ anfis_add_library(anfis_plant_control
     src/linearization.cc
     src/control_design.cc
   DEPS anfis_plant_model anfis_runtime Eigen3::Eigen)
-# The simulated rig (valves, faults, sensors, volume ledger) and JSON scenarios run in closed loop.
+# The simulated rig (valves, faults, sensors, volume ledger) and JSON scenarios (read, written,
+# run in closed loop).
 anfis_add_library(anfis_plant_sim
   SOURCES
     src/simulator.cc
     src/scenario.cc
+    src/scenario_writer.cc
   DEPS anfis_plant_model anfis_plant_control)
 # The open-loop excitation generator: random multi-level steps of u1 and u2 through the simulator.
 anfis_add_library(anfis_plant_excitation

@@ -24,6 +24,7 @@
 
 #include <array>
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -132,6 +133,26 @@ struct Scenario {
 // plant given as a path is read relative to the working directory (the repository root).
 Scenario ParseScenario(const JsonCursor& json);
 Scenario LoadScenario(const std::string& path);
+
+// The file form of a scenario (plant/src/scenario_writer.cc): an "anfis.scenario/1" object that
+// ParseScenario reads back to an equal Scenario in every field the run uses. Not written: `source`
+// (the reader sets it) and `plant_file` (the plant is written inline as an anfis.plant/1 object,
+// so the file stands alone and reads back with plant_file ""); fields the scenario does not use,
+// which read back as their defaults: the levels and u1 of a steady-state start, the explicit
+// gains of a designed or paper loop, the open-loop schedule in closed loop, the event fields
+// that the event's type and fault do not use (a drain's bias_cm, a cv1_fault's index, ...), and
+// the design options' `input` and `sample_time_s`, which the run sets. The sensors are one object
+// when all three are equal, else an array of three. Every other key is written, defaults
+// included, but the pole lists when empty (the design default). Doubles are written in their
+// shortest round-trip form and read back to the same bits; keys come in a fixed order, so the same
+// scenario gives the same text. Throws Error when the scenario is invalid (Scenario::IsValid) or
+// holds what the format cannot say: design options besides the poles and one discrete flag for
+// both loops (dominant_poles_per_s, min_head_cm), substeps > 10000, seed > 2^53 - 1 or
+// iae_from_s > duration_s (the reader's limits).
+nlohmann::ordered_json ScenarioToJson(const Scenario& scenario);
+// Writes ScenarioToJson(scenario) to `path` as DumpJson does (2-space indent, final newline),
+// atomically: on any failure an existing file is left as it was. Errors name `path`.
+void WriteScenarioFile(const std::string& path, const Scenario& scenario);
 
 enum class ScenarioTermination {
   kCompleted,          // ran to duration_s
