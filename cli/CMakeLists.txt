@@ -12,6 +12,7 @@ add_executable(anfis
   observer_job.cc
   accept.cc
   validate.cc
+  campaign.cc
   emit.cc
   calibrate.cc
   eval.cc

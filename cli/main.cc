@@ -7,6 +7,7 @@
 #include "anfis/core/util/error.h"
 #include "anfis/core/util/version.h"
 #include "calibrate_command.h"
+#include "campaign_command.h"
 #include "command.h"
 #include "emit_command.h"
 #include "eval_command.h"
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   anfis::cli::RegisterEval(app);
   anfis::cli::RegisterAccept(app);
   anfis::cli::RegisterValidate(app);
+  anfis::cli::RegisterCampaign(app);
   anfis::cli::RegisterEmit(app);
   anfis::cli::RegisterCalibrate(app);
   anfis::cli::RegisterExport(app);

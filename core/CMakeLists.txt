@@ -8,6 +8,7 @@ anfis_add_library(anfis_core
     src/util/json_cursor.cc
     src/util/number_format.cc
     src/util/random.cc
+    src/util/subprocess.cc
     src/util/version.cc
     src/model/anfis_model.cc
     src/model/model_json.cc

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fails when a module includes a module it may not (docs/architecture.md):
-#   runtime <- core <- {plant, trainer, codegen, report} <- validation <- cli
+#   runtime <- core <- {plant, trainer, codegen, report} <- validation <- cli (validation uses
+#   codegen for the generated code of a campaign)
 # and when a public header (<module>/include/) includes Ceres or NLopt, which stay in src/.
 #   scripts/check-layering.sh [source-root]     (default: this repository)
 # Prints one line per violation with file:line; exit 1 when there is any.
@@ -14,7 +15,7 @@ declare -A allowed=(
   [trainer]="runtime core trainer"
   [codegen]="runtime core codegen"
   [report]="runtime core report"
-  [validation]="runtime core plant report validation"
+  [validation]="runtime core plant codegen report validation"
   [cli]="runtime core plant trainer codegen report validation"
 )
 

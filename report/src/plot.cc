@@ -1,9 +1,7 @@
 #include "anfis/report/plot.h"
 
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,10 +19,9 @@
 #include "anfis/core/util/atomic_file.h"
 #include "anfis/core/util/error.h"
 #include "anfis/core/util/number_format.h"
+#include "anfis/core/util/subprocess.h"
 #include "anfis/runtime/membership.h"
 #include "gnuplot_text.h"
-
-extern char** environ;
 
 namespace anfis {
 namespace {
@@ -67,27 +64,6 @@ std::string AxisLabel(const std::string& name) {
 
 // Where `program` would be executed from: itself when it contains '/', else the first PATH
 // entry holding an executable of that name; empty when there is none.
-std::string FindProgram(const std::string& program) {
-  if (program.empty()) return "";
-  if (program.find('/') != std::string::npos) {
-    return ::access(program.c_str(), X_OK) == 0 ? program : "";
-  }
-  const char* path_env = std::getenv("PATH");
-  const std::string path = path_env != nullptr ? path_env : "/usr/bin:/bin";
-  size_t begin = 0;
-  while (begin <= path.size()) {
-    const size_t end = std::min(path.find(':', begin), path.size());
-    const std::string dir = end > begin ? path.substr(begin, end - begin) : ".";
-    const std::string candidate = dir + "/" + program;
-    struct stat st {};
-    if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
-        ::access(candidate.c_str(), X_OK) == 0) {
-      return candidate;
-    }
-    begin = end + 1;
-  }
-  return "";
-}
 
 // Removes the temporary files of one rendering however it ends.
 class TemporaryFiles {
@@ -106,22 +82,6 @@ class TemporaryFiles {
  private:
   std::vector<std::string> files_;
 };
-
-// The first lines of gnuplot's messages, for an error text.
-std::string Excerpt(const std::string& text) {
-  std::istringstream in(text);
-  std::string line;
-  std::string out;
-  int lines = 0;
-  while (std::getline(in, line) && lines < 6) {
-    const size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos) continue;
-    if (!out.empty()) out += " | ";
-    out += line.substr(first);
-    ++lines;
-  }
-  return out.empty() ? "no message" : out;
-}
 
 std::string ReadIfPresent(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -422,35 +382,14 @@ void RenderPlot(const PlotScript& script, const std::string& path, const PlotOpt
     throw Error(path, "cannot write the gnuplot script: " + e.what_only());
   }
 
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, messages.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  std::vector<char*> argv = {const_cast<char*>(program.c_str()),
-                             const_cast<char*>(script_file.c_str()), nullptr};
-  pid_t pid = 0;
-  const int spawn_error =
-      posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawn_error != 0) {
-    throw Error(path, "cannot run gnuplot (" + program + "): " + std::strerror(spawn_error));
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
-      throw Error(path, std::string("waiting for gnuplot failed: ") + std::strerror(errno));
-    }
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string how = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
-                                              : "signal " + std::to_string(WTERMSIG(status));
-    throw Error(path, "gnuplot failed (" + how + "): " + Excerpt(ReadIfPresent(messages)));
+  const std::string failed = RunProgram(program, {script_file}, messages, path);
+  if (!failed.empty()) {
+    throw Error(path,
+                "gnuplot failed (" + failed + "): " + MessageExcerpt(ReadIfPresent(messages)));
   }
   struct stat st {};
   if (::stat(image.c_str(), &st) != 0 || st.st_size == 0) {
-    throw Error(path, "gnuplot wrote no picture: " + Excerpt(ReadIfPresent(messages)));
+    throw Error(path, "gnuplot wrote no picture: " + MessageExcerpt(ReadIfPresent(messages)));
   }
   // Flush the picture before it replaces the old one, as WriteFileAtomically does.
   const int fd = ::open(image.c_str(), O_RDONLY | O_CLOEXEC);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "anfis/core/util/error.h"
+#include "anfis/core/util/number_format.h"
 #include "anfis/plant/three_tank_model.h"
 
 namespace anfis::validation {
@@ -160,7 +161,7 @@ bool FdiRunOptions::IsValid(std::string* error) const {
 }
 
 FdiRunSummary RunFdiScenario(const plant::Scenario& s, LoopFdi* fdi, const FdiRunOptions& options,
-                             Log* trace) {
+                             Log* trace, FdiSampleObserver* observer) {
   std::string why;
   if (!s.IsValid(&why)) throw Error("scenario " + s.name, why);
   if (!options.IsValid(&why)) throw Error("FDI run options", why);
@@ -186,6 +187,11 @@ FdiRunSummary RunFdiScenario(const plant::Scenario& s, LoopFdi* fdi, const FdiRu
   sum.iae_to_s = std::min(s.duration_s, sum.iae_from_s + options.iae_window_s);
 
   const double u2_held = fdi->u2_held_pct();
+  if (std::fabs(u2_held - s.control.u2_held_pct) > 1e-9) {
+    throw Error("scenario " + s.name + ": /control/u2_held_pct",
+                "holds u2 at " + FormatShortest(s.control.u2_held_pct) + " %, the FDI at " +
+                    FormatShortest(u2_held) + " % (its /control/u2_held_pct): they must agree");
+  }
   plant::OperatingPoint start;
   if (s.initial.steady_state) {
     start = plant::SolveOperatingPointForH3(p, s.control.set_points[0].h3_cm, u2_held);
@@ -225,6 +231,7 @@ FdiRunSummary RunFdiScenario(const plant::Scenario& s, LoopFdi* fdi, const FdiRu
     in.u1_loop_ma = loop_ma;
     in.h3_ref_cm = r;
     const runtime::FdiOutput<double> out = fdi->Step(in);
+    if (observer != nullptr) observer->OnSample(t, out);
 
     const bool fault_active = sum.fault_at_s >= 0 && plant::Reached(t, sum.fault_at_s, ts);
     if (!fault_active && t >= options.ignore_first_s) {

@@ -129,10 +129,19 @@ struct FdiRunOptions {
 // failed_sensor, reconfigured, cv1_fault, spill_cm3.
 const std::vector<std::string>& FdiTraceColumns();
 
+// Sees every sample of a run, after the FDI's step: its time and the FDI's output.
+class FdiSampleObserver {
+ public:
+  virtual ~FdiSampleObserver() = default;
+  virtual void OnSample(double t_s, const runtime::FdiOutput<double>& out) = 0;
+};
+
 // Runs the scenario with `fdi` in the loop. Throws Error when the scenario is invalid, open loop,
-// its operating point does not exist, or the FDI refuses to start.
+// holds u2 at another value than the FDI does (the FDI commands CV2: its u2_held_pct is the
+// scenario's), its operating point does not exist, or the FDI refuses to start.
 FdiRunSummary RunFdiScenario(const plant::Scenario& scenario, LoopFdi* fdi,
-                             const FdiRunOptions& options = {}, Log* trace = nullptr);
+                             const FdiRunOptions& options = {}, Log* trace = nullptr,
+                             FdiSampleObserver* observer = nullptr);
 
 const char* ActuatorFaultName(runtime::ActuatorFault fault);  // "none", "stuck_at_minimum", ...
 // The alarm that names a valve fault (kNone for kNone).

@@ -7,6 +7,7 @@
 
 #include "anfis/core/fdi/fdi_config.h"
 #include "anfis/core/fdi/fdi_observers.h"
+#include "anfis/validation/campaign_run.h"
 #include "anfis/validation/fdi_calibration.h"
 #include "anfis/validation/fdi_loop.h"
 #include "anfis/validation/fdi_validation.h"
@@ -32,6 +33,24 @@ class HostFdiFactory : public LoopFdiFactory, public CalibrationFdiFactory {
  private:
   FdiObserverSet set_;
   FdiConfig config_;
+};
+
+// Campaigns: the configuration with u2 held at each run's value.
+class HostCampaignFdi : public CampaignFdiFactory {
+ public:
+  HostCampaignFdi(FdiObserverSet set, const FdiConfig& config)
+      : set_(std::move(set)), config_(config), tables_(set_.Tables(config_)) {}
+  std::unique_ptr<LoopFdi> Make(double u2_held_pct) const override {
+    runtime::FdiTables<double> t = tables_;
+    t.params.u2_held_pct = u2_held_pct;
+    return std::make_unique<OwnedHostFdi>(t);
+  }
+  const runtime::FdiParameters<double>& params() const override { return config_.params; }
+
+ private:
+  FdiObserverSet set_;
+  FdiConfig config_;
+  runtime::FdiTables<double> tables_;  // point into set_
 };
 
 }  // namespace anfis::validation
