@@ -131,13 +131,16 @@ std::string CampaignHtml(const CampaignFigures& f, const std::string& scratch) {
                  std::to_string(f.days_with_alarm) + " of " + std::to_string(f.days) +
                  " days with an alarm.");
   if (f.fault_free_h > 0) {
+    // Each alarm at its cumulated fault-free hour and the count so far: the slope is the rate.
     std::vector<EventSeries> events;
     for (int a = 1; a < kCampaignAlarmCount; ++a) {
       EventSeries s{CampaignAlarmName(static_cast<CampaignAlarm>(a)), {}, {}};
+      int so_far = 0;
       for (const auto& x : f.fault_free_alarms) {
+        ++so_far;
         if (static_cast<int>(x.alarm.alarm) == a) {
           s.x.push_back(x.at_cumulated_h);
-          s.y.push_back(static_cast<double>(x.index));
+          s.y.push_back(static_cast<double>(so_far));
         }
       }
       if (!s.x.empty()) events.push_back(s);
@@ -146,7 +149,7 @@ std::string CampaignHtml(const CampaignFigures& f, const std::string& scratch) {
     options.title = "False alarms over the cumulated fault-free time";
     options.panel_height_px = 300;
     Picture(&page,
-            EventPlotScript(events, "cumulated fault-free time (h)", "scenario",
+            EventPlotScript(events, "cumulated fault-free time (h)", "false alarms so far",
                             std::make_pair(0.0, f.fault_free_h), options),
             scratch, "false_alarms", options);
     std::vector<std::vector<std::string>> list;
@@ -182,7 +185,7 @@ std::string CampaignHtml(const CampaignFigures& f, const std::string& scratch) {
 
   page.Heading(2, "Criteria");
   std::string criteria;
-  for (const std::string& c : f.criteria) criteria += c + "\n";
+  for (const auto& c : f.criteria) criteria += c.Line() + "\n";
   page.Preformatted(criteria.empty() ? "None given.\n" : criteria);
   return page.Render();
 }

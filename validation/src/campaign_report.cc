@@ -80,6 +80,10 @@ std::string MeanTime(double x) { return x < 0 ? "-" : FormatFixedPrintf(x, 1); }
 
 }  // namespace
 
+std::string CampaignFigures::Criterion::Line() const {
+  return std::string(passed ? "PASS " : "FAIL ") + name + " (" + measured + ")";
+}
+
 const char* ConfusionRowName(int row) {
   static const char* const kNames[kConfusionRows] = {"stuck_at_minimum",
                                                      "stuck_at_maximum",
@@ -157,8 +161,8 @@ CampaignFigures ComputeCampaignFigures(const CampaignSpec& spec, const CampaignR
   if (f.closest_calls.size() > 5) f.closest_calls.resize(5);
 
   // Criteria.
-  auto check = [&f](bool ok, const std::string& what) {
-    f.criteria.push_back(std::string(ok ? "PASS " : "FAIL ") + what);
+  auto check = [&f](bool ok, const std::string& name, const std::string& measured) {
+    f.criteria.push_back({name, measured, ok});
     if (!ok) ++f.failures;
   };
   const CampaignCriteria& cr = spec.criteria;
@@ -169,16 +173,17 @@ CampaignFigures ComputeCampaignFigures(const CampaignSpec& spec, const CampaignR
     const double ide = c.runs > 0 ? static_cast<double>(c.identified) / c.runs : 0;
     if (k.min_detection_rate >= 0) {
       check(det >= k.min_detection_rate,
-            name + ": detection rate " + Pct(det) + " % >= " + Pct(k.min_detection_rate) + " %");
+            name + ": detection rate >= " + Pct(k.min_detection_rate) + " %", Pct(det) + " %");
     }
     if (k.min_identification_rate >= 0) {
-      check(ide >= k.min_identification_rate, name + ": correct identification " + Pct(ide) +
-                                                  " % >= " + Pct(k.min_identification_rate) + " %");
+      check(ide >= k.min_identification_rate,
+            name + ": correct identification >= " + Pct(k.min_identification_rate) + " %",
+            Pct(ide) + " %");
     }
     if (k.max_p95_alarm_delay_s >= 0) {
-      const bool ok = c.alarm.n > 0 && c.alarm.p95 <= k.max_p95_alarm_delay_s;
-      check(ok, name + ": p95 alarm delay " + (c.alarm.n > 0 ? Seconds(c.alarm.p95) : "-") +
-                    " s <= " + FormatShortest(k.max_p95_alarm_delay_s) + " s");
+      check(c.alarm.n > 0 && c.alarm.p95 <= k.max_p95_alarm_delay_s,
+            name + ": p95 alarm delay <= " + FormatShortest(k.max_p95_alarm_delay_s) + " s",
+            c.alarm.n > 0 ? Seconds(c.alarm.p95) + " s" : "no alarm");
     }
   }
   for (int k = 0; k < kCampaignFaultCount; ++k) {
@@ -186,21 +191,21 @@ CampaignFigures ComputeCampaignFigures(const CampaignSpec& spec, const CampaignR
     const bool set =
         c.min_detection_rate >= 0 || c.min_identification_rate >= 0 || c.max_p95_alarm_delay_s >= 0;
     if (set && per[k].runs == 0) {
-      check(false, std::string(CampaignFaultName(static_cast<CampaignFault>(k))) +
-                       ": has criteria but no run");
+      check(false, std::string(CampaignFaultName(static_cast<CampaignFault>(k))) + ": has criteria",
+            "no run");
     }
   }
   if (cr.min_overall_identification_rate >= 0) {
     const double ide =
         f.overall.runs > 0 ? static_cast<double>(f.overall.identified) / f.overall.runs : 0;
     check(ide >= cr.min_overall_identification_rate,
-          "all faults: correct identification " + Pct(ide) +
-              " % >= " + Pct(cr.min_overall_identification_rate) + " %");
+          "all faults: correct identification >= " + Pct(cr.min_overall_identification_rate) + " %",
+          Pct(ide) + " %");
   }
   if (cr.max_false_alarms_per_1000h >= 0) {
     check(f.false_alarms_per_1000h <= cr.max_false_alarms_per_1000h,
-          "false alarms " + FormatFixedPrintf(f.false_alarms_per_1000h, 2) +
-              " per 1000 h <= " + FormatShortest(cr.max_false_alarms_per_1000h));
+          "false alarms per 1000 h <= " + FormatShortest(cr.max_false_alarms_per_1000h),
+          FormatFixedPrintf(f.false_alarms_per_1000h, 2));
   }
   return f;
 }
@@ -231,8 +236,8 @@ std::string CampaignMarkdown(const CampaignFigures& f) {
   for (const ClassFigures& c : f.classes) row(CampaignFaultName(c.fault), c);
   row("all faults", f.overall);
   s += t.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
-  s += "For class none, \"detected\" counts runs with an alarm after the (not injected) onset: "
-       "false alarms.\n\n";
+  s += "For class none (fault-free throughout), \"detected\" counts the runs with a false "
+       "alarm.\n\n";
 
   s += "## DAMADICS indices (means over the runs)\n\n";
   s += "t_dt, t_it: s from the onset to the last rising edge of F_ACT and of the alarm naming "
@@ -322,7 +327,7 @@ std::string CampaignMarkdown(const CampaignFigures& f) {
   }
   s += "\n\n## Criteria\n\n";
   if (f.criteria.empty()) s += "None given.\n";
-  for (const std::string& c : f.criteria) s += "- " + c + "\n";
+  for (const auto& c : f.criteria) s += "- " + c.Line() + "\n";
   s += "\n" + std::string(f.passed() ? "passed" : "FAILED") + ": " + std::to_string(f.failures) +
        " failure(s)\n";
   return s;
@@ -330,10 +335,10 @@ std::string CampaignMarkdown(const CampaignFigures& f) {
 
 std::string CampaignJUnitXml(const CampaignFigures& f) {
   std::vector<JUnitCase> cases;
-  for (const std::string& c : f.criteria) {
+  for (const auto& c : f.criteria) {
     JUnitCase j;
-    j.name = c.substr(5);
-    if (c.rfind("FAIL ", 0) == 0) j.problems.push_back(c.substr(5));
+    j.name = c.name;
+    if (!c.passed) j.problems.push_back("measured " + c.measured);
     cases.push_back(j);
   }
   return JUnitXml("anfis.campaign", cases);

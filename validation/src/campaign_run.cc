@@ -244,6 +244,11 @@ CampaignRecord RunCampaignScenario(const CampaignSpec& spec, const CampaignDraw&
   std::unique_ptr<LoopFdi> fdi = factory.Make(s.control.u2_held_pct);
   const FdiRunSummary sum = RunFdiScenario(s, fdi.get(), options, nullptr, &observer);
   observer.Finish();
+  // A run of class none is fault-free throughout: its alarm is its first false alarm.
+  if (!r.day && r.fault == CampaignFault::kNone && !r.false_alarms.empty()) {
+    r.alarm = r.false_alarms.front().alarm;
+    r.alarm_s = r.false_alarms.front().t_s;
+  }
   // Fault-free time: up to the onset, or the whole run.
   r.fault_free_h = (r.onset_s >= 0 ? r.onset_s : s.duration_s) / 3600.0;
   r.reconfigured_s = sum.reconfigured_s;

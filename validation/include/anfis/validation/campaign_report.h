@@ -75,8 +75,14 @@ struct CampaignFigures {
   };
   std::vector<std::vector<Worst>> longest_alarm_delays;  // per entry of `classes`, up to 3
   std::vector<Worst> closest_calls;                      // fault-free closeness, up to 5
-  // Criteria: one line per criterion, "PASS ..." or "FAIL ...", and the failures.
-  std::vector<std::string> criteria;
+  // Criteria of the spec: what is required (the JUnit testcase's name) and what was measured.
+  struct Criterion {
+    std::string name;      // "stuck_at_minimum: detection rate >= 77.0 %"
+    std::string measured;  // "79.0 %"
+    bool passed = false;
+    std::string Line() const;  // "PASS stuck_at_minimum: detection rate >= 77.0 % (79.0 %)"
+  };
+  std::vector<Criterion> criteria;
   int failures = 0;
 
   bool passed() const { return failures == 0; }

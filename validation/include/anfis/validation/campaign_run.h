@@ -6,7 +6,8 @@
 //  - identified_s: first sample at or after the onset whose candidate is the true CV1 fault
 //    (valve faults only);
 //  - alarm / alarm_s: the first alarm at or after the onset, actuator (its kind) or sensor
-//    ("sensor_L<k>"), whichever comes first; "none" when none;
+//    ("sensor_L<k>"), whichever comes first; "none" when none (a run of class none, fault-free
+//    throughout: its first false alarm);
 //  - pre-onset (the whole run for class "none" and for days): the alarms raised (each is a false
 //    alarm), the F_ACT rises, the fault-free hours;
 //  - the DAMADICS indices (Bartys et al. 2006) with F_ACT as the detection signal and the alarm
