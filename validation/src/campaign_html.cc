@@ -180,7 +180,8 @@ std::string CampaignHtml(const CampaignFigures& f, const std::string& scratch) {
              FormatFixedPrintf(w.value, 3);
   }
   page.Paragraph(
-      "Closest calls of the fault-free time (closeness in [0, 2], 2 = an alarm fired): " +
+      "Closest calls of the fault-free time without an alarm (closeness in [0, 2), 2 = the "
+      "alarm fires): " +
       (calls.empty() ? std::string("-") : calls) + ".");
 
   page.Heading(2, "Criteria");

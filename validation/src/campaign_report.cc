@@ -152,7 +152,7 @@ CampaignFigures ComputeCampaignFigures(const CampaignSpec& spec, const CampaignR
     f.longest_alarm_delays.push_back(w);
   }
   for (const CampaignRecord& r : results.records) {
-    if (r.fault_free_h > 0) {
+    if (r.fault_free_h > 0 && r.false_alarms.empty()) {
       f.closest_calls.push_back({r.index, std::max(r.actuator_closeness, r.sensor_closeness)});
     }
   }
@@ -321,7 +321,8 @@ std::string CampaignMarkdown(const CampaignFigures& f) {
     }
     s += "\n";
   }
-  s += "\nClosest calls of the fault-free time (closeness in [0, 2], 2 = an alarm fired):";
+  s += "\nClosest calls of the fault-free time without an alarm (closeness in [0, 2), 2 = the "
+       "alarm fires):";
   for (const auto& w : f.closest_calls) {
     s += " " + std::to_string(w.index) + ": " + FormatFixedPrintf(w.value, 3) + ";";
   }

@@ -72,7 +72,7 @@ class Search {
           cont_.hi[k] > cont_.lo[k] ? (cont_.x[k] - cont_.lo[k]) / (cont_.hi[k] - cont_.lo[k]) : 0;
     }
     start_figure_ = Evaluate(z);
-    if (n == 0) return best_figure_;
+    if (n == 0 || Done()) return best_figure_;
     for (nlopt_algorithm algorithm : {NLOPT_GN_DIRECT_L, NLOPT_LN_COBYLA}) {
       const int budget = algorithm == NLOPT_GN_DIRECT_L ? global_evaluations : local_evaluations;
       if (budget <= 0) continue;

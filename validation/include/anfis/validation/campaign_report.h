@@ -74,7 +74,7 @@ struct CampaignFigures {
     double value;
   };
   std::vector<std::vector<Worst>> longest_alarm_delays;  // per entry of `classes`, up to 3
-  std::vector<Worst> closest_calls;                      // fault-free closeness, up to 5
+  std::vector<Worst> closest_calls;  // closeness of fault-free time without alarm, up to 5
   // Criteria of the spec: what is required (the JUnit testcase's name) and what was measured.
   struct Criterion {
     std::string name;      // "stuck_at_minimum: detection rate >= 77.0 %"
