@@ -26,32 +26,13 @@
 #include "anfis/validation/campaign_worst.h"
 #include "anfis/validation/host_fdi.h"
 #include "anfis/validation/validation_spec.h"
+#include "support/expect_error.h"
 #include "support/scratch_dir.h"
 
 namespace anfis::validation {
 namespace {
 
 constexpr char kTiny[] = "tests/validation/data/tiny-campaign.json";
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Runs `f`, expects an anfis::Error whose where() contains `where` and whose message contains
-// `word`.
-template <typename F>
-void ExpectError(F f, const std::string& where, const std::string& word) {
-  try {
-    f();
-    ADD_FAILURE() << "no error (expected " << where << ": ..." << word << "...)";
-  } catch (const Error& e) {
-    EXPECT_NE(e.where().find(where), std::string::npos) << e.what();
-    EXPECT_NE(e.what_only().find(word), std::string::npos) << e.what();
-  }
-}
 
 const CampaignSpec& Tiny() {
   static const CampaignSpec spec = LoadCampaignSpec(kTiny);
@@ -76,7 +57,7 @@ class CampaignSpecTest : public test::ScratchDirTest {
   // The tiny spec with `from` replaced by `to`, written into the scratch folder next to a copy
   // of the layout its relative paths need (the spec sits three folders below the root).
   std::string Edited(const std::string& from, const std::string& to) {
-    std::string text = ReadText(kTiny);
+    std::string text = ReadFile(kTiny);
     const std::size_t at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
     if (at != std::string::npos) text.replace(at, from.size(), to);
@@ -105,22 +86,24 @@ TEST_F(CampaignSpecTest, LoadsTheTinySpecWithPathsRelativeToIt) {
 }
 
 TEST_F(CampaignSpecTest, ErrorsNameTheJsonPointer) {
-  ExpectError(
+  test::ExpectErrorNear(
       [&] { LoadCampaignSpec(Edited("\"onset_s\": [200, 300]", "\"onset_s\": [300, 200]")); },
       "/fault_runs/onset_s", "lo <= hi");
-  ExpectError([&] { LoadCampaignSpec(Edited("\"seed\": 77", "\"seed\": 77, \"colour\": 1")); },
-              "/colour", "unknown");
-  ExpectError(
+  test::ExpectErrorNear(
+      [&] { LoadCampaignSpec(Edited("\"seed\": 77", "\"seed\": 77, \"colour\": 1")); }, "/colour",
+      "unknown");
+  test::ExpectErrorNear(
       [&] { LoadCampaignSpec(Edited("\"sensor_drift\",\n", "\"sensor_drift\", \"jammed\",\n")); },
       "/fault_runs/classes/7", "jammed");
-  ExpectError([&] { LoadCampaignSpec(Edited("\"lead_s\": [30, 150]", "\"lead_s\": [30, 250]")); },
-              "/fault_runs/step_before", "earliest onset");
-  ExpectError([&] { LoadCampaignSpec(Edited("anfis.campaign/1", "anfis.campaign/2")); }, "/schema",
-              "anfis.campaign/1");
-  ExpectError(
+  test::ExpectErrorNear(
+      [&] { LoadCampaignSpec(Edited("\"lead_s\": [30, 150]", "\"lead_s\": [30, 250]")); },
+      "/fault_runs/step_before", "earliest onset");
+  test::ExpectErrorNear([&] { LoadCampaignSpec(Edited("anfis.campaign/1", "anfis.campaign/2")); },
+                        "/schema", "anfis.campaign/1");
+  test::ExpectErrorNear(
       [&] { LoadCampaignSpec(Edited("\"plant_mismatch\": 0.03", "\"plant_mismatch\": 0.9")); },
       "/rig_variation/plant_mismatch", "outside");
-  ExpectError(
+  test::ExpectErrorNear(
       [&] { LoadCampaignSpec(Edited("\"adc_bits\": [11, 14]", "\"adc_bits\": [11.5, 14]")); },
       "/rig_variation/adc_bits", "whole");
 }
@@ -133,7 +116,8 @@ TEST(CampaignScenarioTest, ScenarioIIsAPureFunctionOfSpecAndI) {
               DumpJson(plant::ScenarioToJson(BuildCampaignScenario(s, b))));
     EXPECT_EQ(DescribeDraw(a), DescribeDraw(b));
   }
-  ExpectError([&] { DrawCampaignScenario(s, 18); }, "tiny-campaign.json", "does not exist");
+  test::ExpectErrorNear([&] { DrawCampaignScenario(s, 18); }, "tiny-campaign.json",
+                        "does not exist");
 }
 
 TEST(CampaignScenarioTest, DrawsStayInsideTheSpecAndCycleThroughTheClasses) {
@@ -277,7 +261,7 @@ TEST(CampaignWorstTest, TheSearchNeverReportsLessThanItsStart) {
     EXPECT_EQ(CampaignRecordLine(again), CampaignRecordLine(c.record)) << c.target;
   }
   o.jobs = 0;
-  ExpectError([&] { SearchWorstCases(Tiny(), Host(), o); }, "worst-case options", "jobs");
+  test::ExpectErrorNear([&] { SearchWorstCases(Tiny(), Host(), o); }, "worst-case options", "jobs");
 }
 
 class CampaignResultsTest : public test::ScratchDirTest {
@@ -324,26 +308,30 @@ TEST_F(CampaignResultsTest, WritesReadsAndMergesShardsToTheWholeRun) {
 
 TEST_F(CampaignResultsTest, RefusesTruncatedCorruptAndForeignFiles) {
   const std::string text = CampaignResultsText(Results(0, 1));
-  ExpectError([&] { ReadCampaignResults(WriteText("t.jsonl", text.substr(0, text.size() - 10))); },
-              "t.jsonl:6", "no end");
+  test::ExpectErrorNear(
+      [&] { ReadCampaignResults(WriteText("t.jsonl", text.substr(0, text.size() - 10))); },
+      "t.jsonl:6", "no end");
   const std::size_t third = text.find('\n', text.find('\n', text.find('\n') + 1) + 1);
-  ExpectError([&] { ReadCampaignResults(WriteText("short.jsonl", text.substr(0, third + 1))); },
-              "short.jsonl:4", "truncated");
+  test::ExpectErrorNear(
+      [&] { ReadCampaignResults(WriteText("short.jsonl", text.substr(0, third + 1))); },
+      "short.jsonl:4", "truncated");
   std::string corrupt = text;
   corrupt.replace(corrupt.find("\"r_fd\""), 6, "\"r_fx\"");
-  ExpectError([&] { ReadCampaignResults(WriteText("c.jsonl", corrupt)); }, "c.jsonl:2", "r_fd");
-  ExpectError([&] { ReadCampaignResults(WriteText("n.jsonl", "{\"schema\": \"x\"}\n")); },
-              "n.jsonl:1", "not a campaign results file");
+  test::ExpectErrorNear([&] { ReadCampaignResults(WriteText("c.jsonl", corrupt)); }, "c.jsonl:2",
+                        "r_fd");
+  test::ExpectErrorNear([&] { ReadCampaignResults(WriteText("n.jsonl", "{\"schema\": \"x\"}\n")); },
+                        "n.jsonl:1", "not a campaign results file");
   CampaignResults other = Results(1, 2);
   other.header.fdi_fingerprint = "0123456789abcdef";
   const std::string a = WriteText("a.jsonl", CampaignResultsText(Results(0, 2)));
-  ExpectError(
+  test::ExpectErrorNear(
       [&] {
         MergeCampaignResults({a, WriteText("o.jsonl", CampaignResultsText(other))});
       },
       "o.jsonl", "another FDI configuration");
-  ExpectError([&] { MergeCampaignResults({a}); }, "campaign merge", "shard 1/2 is missing");
-  ExpectError([&] { MergeCampaignResults({a, a}); }, "a.jsonl", "given twice");
+  test::ExpectErrorNear([&] { MergeCampaignResults({a}); }, "campaign merge",
+                        "shard 1/2 is missing");
+  test::ExpectErrorNear([&] { MergeCampaignResults({a, a}); }, "a.jsonl", "given twice");
 }
 
 TEST_F(CampaignResultsTest, TheReportCountsWhatTheRecordsSay) {

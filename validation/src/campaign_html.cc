@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "anfis/core/util/atomic_file.h"
 #include "anfis/core/util/error.h"
 #include "anfis/core/util/number_format.h"
 #include "anfis/report/html.h"
@@ -16,20 +17,12 @@ namespace anfis::validation {
 
 namespace {
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "cannot read the rendered picture");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Renders `script` to <scratch>/<name>.svg and inlines it.
 void Picture(HtmlPage* page, const PlotScript& script, const std::string& scratch,
              const std::string& name, const PlotOptions& options) {
   const std::string path = scratch + "/" + name + ".svg";
   RenderPlot(script, path, options);
-  page->InlineSvg(ReadText(path));
+  page->InlineSvg(ReadFile(path));
 }
 
 std::string Pct(double x) { return FormatFixedPrintf(100 * x, 1); }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/util/atomic_file.h"
 #include "anfis/core/util/error.h"
 #include "anfis/validation/campaign_spec.h"
 
@@ -160,14 +161,6 @@ CampaignResultsHeader ParseHeader(const LineReader& r) {
     r.Fail("\"shard\" " + shard + " or \"scenarios\" out of range");
   }
   return h;
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "cannot read the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 }  // namespace

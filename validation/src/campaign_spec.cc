@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "anfis/core/util/atomic_file.h"
 #include "anfis/core/util/error.h"
 #include "anfis/core/util/json_cursor.h"
 #include "anfis/core/util/number_format.h"
@@ -227,14 +228,6 @@ CampaignCriteria ParseCriteria(const JsonCursor& j) {
   return c;
 }
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "cannot read the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 const char* CampaignFaultName(CampaignFault f) {
@@ -278,7 +271,7 @@ std::string Fingerprint(const std::string& bytes) {
 }
 
 CampaignSpec LoadCampaignSpec(const std::string& path) {
-  const std::string text = ReadAll(path);
+  const std::string text = ReadFile(path);
   const JsonCursor root = JsonCursor::Parse(text, path);
   root.RequireObject();
   root.RejectUnknownKeys({"schema", "description", "models", "fdi", "rig", "seed", "rig_variation",

@@ -89,13 +89,6 @@ void Symbol(void* lib, const char* name, F* f, const std::string& where) {
   *f = reinterpret_cast<F>(p);
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // One generated FDI in the loop: the system in aligned memory of its own, the tables copied.
 template <typename T>
 class GeneratedLoopFdi : public LoopFdi {
@@ -226,7 +219,7 @@ class GeneratedFactory : public CampaignFdiFactory {
     const std::string failed = RunProgram(cxx, args, messages, "--generated");
     if (!failed.empty()) {
       throw Error("--generated", "the compiler failed on the generated code (" + failed +
-                                     "): " + MessageExcerpt(ReadText(messages)));
+                                     "): " + MessageExcerpt(ReadFile(messages)));
     }
     lib_ = ::dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (lib_ == nullptr) {
