@@ -80,6 +80,26 @@ std::string CampaignHtml(const CampaignFigures& f, const std::string& scratch) {
     Picture(&page, CdfPlotScript(delays, "alarm delay (s)", options), scratch, "delays", options);
   }
 
+  page.Heading(2, "Correct identification by operating point");
+  std::vector<std::string> band_header = {"class"};
+  for (int b = 0; b < 4; ++b) {
+    band_header.push_back(FormatFixedPrintf(f.band_edges_cm[b], 1) + "-" +
+                          FormatFixedPrintf(f.band_edges_cm[b + 1], 1) + " cm");
+  }
+  std::vector<std::vector<std::string>> band_rows;
+  for (std::size_t k = 0; k < f.classes.size(); ++k) {
+    if (f.classes[k].fault == CampaignFault::kNone) continue;
+    std::vector<std::string> cells = {CampaignFaultName(f.classes[k].fault)};
+    for (std::size_t b = 0; b < 4; ++b) {
+      const int n = f.band_runs[k][b], i = f.band_identified[k][b];
+      cells.push_back(n == 0 ? "-"
+                             : std::to_string(i) + " / " + std::to_string(n) + " (" +
+                                   Pct(static_cast<double>(i) / n) + " %)");
+    }
+    band_rows.push_back(cells);
+  }
+  page.Table(band_header, band_rows, "lrrrr");
+
   page.Heading(2, "Confusion matrix");
   page.Paragraph(
       "Rows: the true class (sensor faults by sensor); columns: the first alarm at or "

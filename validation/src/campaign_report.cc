@@ -139,6 +139,28 @@ CampaignFigures ComputeCampaignFigures(const CampaignSpec& spec, const CampaignR
   }
   f.days_with_alarm_ci = WilsonInterval(f.days_with_alarm, f.days);
 
+  // By operating point.
+  double lo = 0, hi = 0;
+  bool any = false;
+  for (const CampaignRecord& r : results.records) {
+    if (r.day) continue;
+    lo = any ? std::min(lo, r.h3_cm) : r.h3_cm;
+    hi = any ? std::max(hi, r.h3_cm) : r.h3_cm;
+    any = true;
+  }
+  for (int b = 0; b <= 4; ++b) f.band_edges_cm[b] = lo + (hi - lo) * b / 4.0;
+  for (const ClassFigures& c : f.classes) {
+    std::array<int, 4> ide{0, 0, 0, 0}, band{0, 0, 0, 0};
+    for (const CampaignRecord& r : results.records) {
+      if (r.day || r.fault != c.fault) continue;
+      const int b = hi > lo ? std::min(3, static_cast<int>(4 * (r.h3_cm - lo) / (hi - lo))) : 0;
+      ++band[static_cast<std::size_t>(b)];
+      if (r.identified()) ++ide[static_cast<std::size_t>(b)];
+    }
+    f.band_identified.push_back(ide);
+    f.band_runs.push_back(band);
+  }
+
   // Worst cases.
   for (const ClassFigures& c : f.classes) {
     std::vector<CampaignFigures::Worst> w;
@@ -238,6 +260,27 @@ std::string CampaignMarkdown(const CampaignFigures& f) {
   s += t.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
   s += "For class none (fault-free throughout), \"detected\" counts the runs with a false "
        "alarm.\n\n";
+
+  s += "## Correct identification by operating point\n\nThe fault runs by their h3 set point at "
+       "t = 0, in four equal bands: identified / runs.\n\n";
+  std::vector<SummaryTable::Column> bands = {{"class", SummaryTable::Align::kLeft}};
+  for (int b = 0; b < 4; ++b) {
+    bands.push_back({FormatFixedPrintf(f.band_edges_cm[b], 1) + "-" +
+                     FormatFixedPrintf(f.band_edges_cm[b + 1], 1) + " cm"});
+  }
+  SummaryTable op(bands);
+  for (std::size_t k = 0; k < f.classes.size(); ++k) {
+    if (f.classes[k].fault == CampaignFault::kNone) continue;
+    std::vector<std::string> cells = {CampaignFaultName(f.classes[k].fault)};
+    for (std::size_t b = 0; b < 4; ++b) {
+      const int n = f.band_runs[k][b], i = f.band_identified[k][b];
+      cells.push_back(n == 0 ? "-"
+                             : std::to_string(i) + " / " + std::to_string(n) + " (" +
+                                   Pct(static_cast<double>(i) / n) + " %)");
+    }
+    op.AddRow(cells);
+  }
+  s += op.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
 
   s += "## DAMADICS indices (means over the runs)\n\n";
   s += "t_dt, t_it: s from the onset to the last rising edge of F_ACT and of the alarm naming "

@@ -17,6 +17,7 @@
 // time). Everything is a pure function of the spec and the records: no time, host or shard.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,10 @@ struct CampaignFigures {
   };
   std::vector<std::vector<Worst>> longest_alarm_delays;  // per entry of `classes`, up to 3
   std::vector<Worst> closest_calls;  // closeness of fault-free time without alarm, up to 5
+  // Correct identification by operating point: the h3 set point at t = 0 of the fault runs in
+  // four equal bands of their range; per class (as `classes`) and band, identified and runs.
+  double band_edges_cm[5] = {0, 0, 0, 0, 0};
+  std::vector<std::array<int, 4>> band_identified, band_runs;
   // Criteria of the spec: what is required (the JUnit testcase's name) and what was measured.
   struct Criterion {
     std::string name;      // "stuck_at_minimum: detection rate >= 77.0 %"
