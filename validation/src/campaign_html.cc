@@ -12,6 +12,7 @@
 #include "anfis/report/html.h"
 #include "anfis/report/summary_plots.h"
 #include "anfis/validation/campaign_report.h"
+#include "campaign_cells.h"
 
 namespace anfis::validation {
 
@@ -23,19 +24,6 @@ void Picture(HtmlPage* page, const PlotScript& script, const std::string& scratc
   const std::string path = scratch + "/" + name + ".svg";
   RenderPlot(script, path, options);
   page->InlineSvg(ReadFile(path));
-}
-
-std::string Pct(double x) { return FormatFixedPrintf(100 * x, 1); }
-
-std::string RateCell(int k, int n, const Interval& ci) {
-  if (n == 0) return "-";
-  return Pct(static_cast<double>(k) / n) + " % [" + Pct(ci.lo) + ", " + Pct(ci.hi) + "]";
-}
-
-std::string DelayCell(const Distribution& d) {
-  if (d.n == 0) return "-";
-  return FormatShortest(d.median) + " / " + FormatShortest(d.p90) + " / " + FormatShortest(d.p99) +
-         " / " + FormatShortest(d.max);
 }
 
 }  // namespace
@@ -57,9 +45,9 @@ std::string CampaignHtml(const CampaignFigures& f, const std::string& scratch) {
       "p90 / p99 / max.");
   std::vector<std::vector<std::string>> rows;
   auto row = [&rows](const std::string& name, const ClassFigures& c) {
-    rows.push_back({name, std::to_string(c.runs), RateCell(c.detected, c.runs, c.detection_ci),
-                    RateCell(c.identified, c.runs, c.identification_ci), DelayCell(c.f_act),
-                    DelayCell(c.identification), DelayCell(c.alarm)});
+    rows.push_back({name, std::to_string(c.runs), cells::Rate(c.detected, c.runs, c.detection_ci),
+                    cells::Rate(c.identified, c.runs, c.identification_ci), cells::Delays(c.f_act),
+                    cells::Delays(c.identification), cells::Delays(c.alarm)});
   };
   for (const ClassFigures& c : f.classes) row(CampaignFaultName(c.fault), c);
   row("all faults", f.overall);
@@ -83,20 +71,14 @@ std::string CampaignHtml(const CampaignFigures& f, const std::string& scratch) {
   page.Heading(2, "Correct identification by operating point");
   std::vector<std::string> band_header = {"class"};
   for (int b = 0; b < 4; ++b) {
-    band_header.push_back(FormatFixedPrintf(f.band_edges_cm[b], 1) + "-" +
-                          FormatFixedPrintf(f.band_edges_cm[b + 1], 1) + " cm");
+    band_header.push_back(cells::BandHeader(f, b));
   }
   std::vector<std::vector<std::string>> band_rows;
   for (std::size_t k = 0; k < f.classes.size(); ++k) {
     if (f.classes[k].fault == CampaignFault::kNone) continue;
-    std::vector<std::string> cells = {CampaignFaultName(f.classes[k].fault)};
-    for (std::size_t b = 0; b < 4; ++b) {
-      const int n = f.band_runs[k][b], i = f.band_identified[k][b];
-      cells.push_back(n == 0 ? "-"
-                             : std::to_string(i) + " / " + std::to_string(n) + " (" +
-                                   Pct(static_cast<double>(i) / n) + " %)");
-    }
-    band_rows.push_back(cells);
+    std::vector<std::string> row_cells = {CampaignFaultName(f.classes[k].fault)};
+    for (std::size_t b = 0; b < 4; ++b) row_cells.push_back(cells::BandCell(f, k, b));
+    band_rows.push_back(row_cells);
   }
   page.Table(band_header, band_rows, "lrrrr");
 
@@ -116,13 +98,13 @@ std::string CampaignHtml(const CampaignFigures& f, const std::string& scratch) {
     if (n == 0) continue;
     row_labels.push_back(ConfusionRowName(r));
     std::vector<double> v;
-    std::vector<std::string> cells = {ConfusionRowName(r)};
+    std::vector<std::string> row_cells = {ConfusionRowName(r)};
     for (int a = 0; a < kCampaignAlarmCount; ++a) {
       v.push_back(static_cast<double>(f.confusion[r][a]));
-      cells.push_back(std::to_string(f.confusion[r][a]));
+      row_cells.push_back(std::to_string(f.confusion[r][a]));
     }
     values.push_back(v);
-    matrix_rows.push_back(cells);
+    matrix_rows.push_back(row_cells);
   }
   std::vector<std::string> header = {"true \\ alarmed"};
   header.insert(header.end(), column_labels.begin(), column_labels.end());

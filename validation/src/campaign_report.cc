@@ -7,10 +7,16 @@
 #include "anfis/core/util/number_format.h"
 #include "anfis/report/junit.h"
 #include "anfis/report/progress.h"
+#include "campaign_cells.h"
 
 namespace anfis::validation {
 
 namespace {
+
+using cells::Delays;
+using cells::Pct;
+using cells::Rate;
+using cells::Seconds;
 
 int ConfusionRow(const CampaignRecord& r) {
   if (IsSensorFault(r.fault)) return 4 + std::max(0, std::min(2, r.sensor));
@@ -64,17 +70,6 @@ void Add(const CampaignRecord& r, ClassFigures* c, std::vector<double>* t_dt,
   if (r.overflow) ++c->overflows;
 }
 
-std::string Pct(double x) { return FormatFixedPrintf(100 * x, 1); }
-std::string Rate(int k, int n, const Interval& ci) {
-  if (n == 0) return "-";
-  return Pct(static_cast<double>(k) / n) + " % [" + Pct(ci.lo) + ", " + Pct(ci.hi) + "]";
-}
-std::string Seconds(double x) { return std::isnan(x) ? "-" : FormatShortest(x); }
-std::string Delays(const Distribution& d) {
-  if (d.n == 0) return "-";
-  return Seconds(d.median) + " / " + Seconds(d.p90) + " / " + Seconds(d.p99) + " / " +
-         Seconds(d.max);
-}
 std::string Fraction(double x) { return FormatFixedPrintf(x, 4); }
 std::string MeanTime(double x) { return x < 0 ? "-" : FormatFixedPrintf(x, 1); }
 
@@ -265,20 +260,14 @@ std::string CampaignMarkdown(const CampaignFigures& f) {
        "t = 0, in four equal bands: identified / runs.\n\n";
   std::vector<SummaryTable::Column> bands = {{"class", SummaryTable::Align::kLeft}};
   for (int b = 0; b < 4; ++b) {
-    bands.push_back({FormatFixedPrintf(f.band_edges_cm[b], 1) + "-" +
-                     FormatFixedPrintf(f.band_edges_cm[b + 1], 1) + " cm"});
+    bands.push_back({cells::BandHeader(f, b)});
   }
   SummaryTable op(bands);
   for (std::size_t k = 0; k < f.classes.size(); ++k) {
     if (f.classes[k].fault == CampaignFault::kNone) continue;
-    std::vector<std::string> cells = {CampaignFaultName(f.classes[k].fault)};
-    for (std::size_t b = 0; b < 4; ++b) {
-      const int n = f.band_runs[k][b], i = f.band_identified[k][b];
-      cells.push_back(n == 0 ? "-"
-                             : std::to_string(i) + " / " + std::to_string(n) + " (" +
-                                   Pct(static_cast<double>(i) / n) + " %)");
-    }
-    op.AddRow(cells);
+    std::vector<std::string> row_cells = {CampaignFaultName(f.classes[k].fault)};
+    for (std::size_t b = 0; b < 4; ++b) row_cells.push_back(cells::BandCell(f, k, b));
+    op.AddRow(row_cells);
   }
   s += op.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
 
@@ -314,10 +303,10 @@ std::string CampaignMarkdown(const CampaignFigures& f) {
     long long n = 0;
     for (int a = 0; a < kCampaignAlarmCount; ++a) n += f.confusion[r][a];
     if (n == 0) continue;
-    std::vector<std::string> cells = {ConfusionRowName(r)};
+    std::vector<std::string> row_cells = {ConfusionRowName(r)};
     for (int a = 0; a < kCampaignAlarmCount; ++a)
-      cells.push_back(std::to_string(f.confusion[r][a]));
-    m.AddRow(cells);
+      row_cells.push_back(std::to_string(f.confusion[r][a]));
+    m.AddRow(row_cells);
   }
   s += m.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
 
