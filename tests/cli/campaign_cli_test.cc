@@ -4,6 +4,7 @@
 // results, and bad input (spec, shard, results, merge) fails with where and what.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "support/cli_runner.h"
@@ -97,21 +98,45 @@ TEST_F(CampaignCliTest, TheWorstCaseSearchWritesScenariosDeterministically) {
   const CliOutcome a = Anfis(run + Path("a") + " --report " + Path("a.md"));
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(Anfis(run + Path("b")).exit_code, 0);
-  for (const char* target : {"stuck_at_minimum", "stuck_at_maximum", "stuck_at_last_position",
-                             "controller_failure", "sensor_bias", "sensor_stuck", "sensor_drift",
-                             "fault_free"}) {
+  for (const char* target :
+       {"stuck_at_minimum", "stuck_at_maximum", "stuck_at_last_position", "controller_failure",
+        "sensor_bias", "sensor_stuck", "sensor_drift", "fault_free"}) {
     const std::string name = std::string("worst-") + target + ".json";
     const std::string text = ReadFile(Path("a/" + name));
     EXPECT_NE(text.find("Worst case found by"), std::string::npos) << name;
     EXPECT_EQ(text, ReadFile(Path("b/" + name))) << name;
     EXPECT_NE(ReadFile(Path("a.md")).find(std::string("| ") + target + " |"), std::string::npos);
   }
-  const CliOutcome sim = Anfis("simulate -q " + Path("a/worst-fault_free.json") + " -o " +
-                               Path("t.csv"));
+  const CliOutcome sim =
+      Anfis("simulate -q " + Path("a/worst-fault_free.json") + " -o " + Path("t.csv"));
   EXPECT_EQ(sim.exit_code, 0) << sim.err;
   const CliOutcome no_dir = Anfis(std::string("campaign --spec ") + kTiny + " --worst");
   EXPECT_EQ(no_dir.exit_code, 1);
   EXPECT_NE(no_dir.err.find("--worst-dir"), std::string::npos) << no_dir.err;
+}
+
+TEST_F(CampaignCliTest, AFailedCriterionExitsOneAfterWritingTheReport) {
+  // The tiny spec with absolute paths (it lives in the scratch folder) and a bound no FDI meets.
+  std::string text = ReadFile(kTiny);
+  for (const char* key :
+       {"models/observers", "models/fdi.json", "models/scenarios/fdi/fdi-no-fault.json"}) {
+    const std::string relative = std::string("../../../") + key;
+    text.replace(text.find(relative), relative.size(), std::filesystem::absolute(key).string());
+  }
+  const std::string end = text.substr(text.rfind('}'));
+  text =
+      text.substr(0, text.rfind('}')) +
+      ",\n  \"criteria\": {\"classes\": {\"stuck_at_maximum\": {\"max_p95_alarm_delay_s\": 0}}}\n" +
+      end;
+  WriteFileAtomically(Path("strict.json"), text);
+  const CliOutcome o = Anfis("campaign --spec " + Path("strict.json") + " -q --junit " +
+                             Path("j.xml") + " --report " + Path("r.md"));
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.err.find("1 campaign criterion(s) failed"), std::string::npos) << o.err;
+  const std::string junit = ReadFile(Path("j.xml"));
+  EXPECT_NE(junit.find("failures=\"1\""), std::string::npos) << junit;
+  EXPECT_NE(junit.find("stuck_at_maximum: p95 alarm delay &lt;= 0 s"), std::string::npos) << junit;
+  EXPECT_NE(ReadFile(Path("r.md")).find("FAIL stuck_at_maximum"), std::string::npos);
 }
 
 TEST_F(CampaignCliTest, BadInputSaysWhereAndWhat) {
