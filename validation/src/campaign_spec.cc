@@ -51,6 +51,9 @@ void ParseRangeOr(const JsonCursor& parent, const char* key, double min, double 
   if (parent.Has(key)) *r = ParseRange(parent[key], min, max);
 }
 
+// The member `key` when the spec has it, else the object: where an error about it points.
+JsonCursor At(const JsonCursor& j, const char* key) { return j.Has(key) ? j[key] : j; }
+
 StepSpec ParseStep(const JsonCursor& j, const char* time_key) {
   j.RequireObject();
   j.RejectUnknownKeys({"probability", time_key, "size_cm"});
@@ -69,7 +72,6 @@ DisturbanceSpec ParseDisturbance(const JsonCursor& j) {
   d.start_s = ParseRange(j["start_s"], -86400, 86400);
   ParseRangeOr(j, "length_s", 1, 86400, &d.length_s);
   ParseRangeOr(j, "inflow_cm3_s", 0, 1000, &d.inflow_cm3_s);
-  d.drain_share = j.NumberOr("drain_share", d.drain_share);
   if (j.Has("drain_share")) d.drain_share = j["drain_share"].NumberInRange(0, 1);
   return d;
 }
@@ -105,7 +107,7 @@ FaultRunsSpec ParseFaultRuns(const JsonCursor& j, const plant::Scenario& rig) {
   f.set_point_range_cm = f.h3_cm;
   ParseRangeOr(j, "set_point_range_cm", 1e-3, height, &f.set_point_range_cm);
   if (f.h3_cm.lo < f.set_point_range_cm.lo || f.h3_cm.hi > f.set_point_range_cm.hi) {
-    j["h3_cm"].Fail("the operating points must lie inside set_point_range_cm");
+    At(j, "h3_cm").Fail("the operating points must lie inside set_point_range_cm");
   }
   ParseRangeOr(j, "u2_held_pct", 0, 100, &f.u2_held_pct);
   if (j.Has("step_before")) f.step_before = ParseStep(j["step_before"], "lead_s");
@@ -116,8 +118,9 @@ FaultRunsSpec ParseFaultRuns(const JsonCursor& j, const plant::Scenario& rig) {
   for (const FaultClassSpec& c : f.classes) {
     const StepSpec& s = c.own_step_after ? c.step_after : f.step_after;
     if (s.time_s.hi >= f.after_onset_s) {
-      j["after_onset_s"].Fail("a step after the onset (up to " + FormatShortest(s.time_s.hi) +
-                              " s) must come before the end of the run");
+      At(j, "after_onset_s")
+          .Fail("a step after the onset (up to " + FormatShortest(s.time_s.hi) +
+                " s) must come before the end of the run");
     }
   }
   if (f.step_before.time_s.hi > f.onset_s.lo) {
@@ -146,7 +149,7 @@ RigVariationSpec ParseRigVariation(const JsonCursor& j) {
   return r;
 }
 
-int WholeMinutes(const JsonCursor& c) { return static_cast<int>(c.IntegerInRange(0, 100000)); }
+int WholeNumber(const JsonCursor& c) { return static_cast<int>(c.IntegerInRange(0, 100000)); }
 
 FaultFreeDaysSpec ParseDays(const JsonCursor& j, const plant::Scenario& rig) {
   j.RequireObject();
@@ -166,8 +169,8 @@ FaultFreeDaysSpec ParseDays(const JsonCursor& j, const plant::Scenario& rig) {
     if (!j.Has(key)) return;
     const JsonCursor c = j[key];
     if (c.Size() != 2) c.Fail("expected a pair [lo, hi] of whole numbers");
-    *lo = WholeMinutes(c[0]);
-    *hi = WholeMinutes(c[1]);
+    *lo = WholeNumber(c[0]);
+    *hi = WholeNumber(c[1]);
   };
   int_pair("set_point_cm", &o.set_point_min_cm, &o.set_point_max_cm);
   int_pair("set_point_every_min", &o.set_point_every_lo_min, &o.set_point_every_hi_min);

@@ -108,7 +108,7 @@ struct CampaignRunOptions {
   int shard = 0;  // run the scenarios i with i mod shards == shard
   int shards = 1;
   int jobs = 1;  // worker threads (the results do not depend on it)
-  // Called after each finished scenario, from the thread that owns the call (never concurrently).
+  // Called after each finished scenario, under a lock (never concurrently), from a worker.
   void (*progress)(void* context, std::size_t done, std::size_t total) = nullptr;
   void* progress_context = nullptr;
 };
