@@ -3,7 +3,8 @@
 # are emitted as firmware C++ (anfis emit), the generated code is compiled as firmware compiles it
 # (no exceptions, no RTTI, every warning an error), and the FDI runs in closed loop with the
 # simulated rig on the validation spec (anfis validate): the four valve faults of the paper at
-# 150 s, sensor faults, a fault-free run and a 24 h fault-free campaign, printed against the paper.
+# 150 s, sensor faults, a fault-free run and a 24 h fault-free campaign, printed against the paper;
+# then the CI evaluation campaign (anfis campaign: 800 fault runs and 60 fault-free days).
 # Retraining the observers (make models, ~15 min) and recalibrating the FDI (anfis calibrate) are
 # separate steps; the committed results are used here.
 set -euo pipefail
@@ -28,3 +29,11 @@ echo
 echo "Paper (fault at 150 s): alarm at 163 s (stuck at minimum), 153 s (stuck at maximum),"
 echo "184 s (stuck at last position). Traces: out/fdi-traces/, report: out/fdi-validation.md"
 if [ ${#plots[@]} -gt 0 ]; then echo "Plots (Figs. 12-15 style): out/fdi-plots/"; fi
+echo
+echo "== 4. The FDI over the conditions a plant meets (models/campaigns/ci.json, docs/campaign.md)"
+html=()
+if command -v gnuplot > /dev/null; then html=(--html out/campaign.html); fi
+"$anfis" campaign --spec models/campaigns/ci.json -o out/campaign.jsonl \
+  --report out/campaign.md --junit out/campaign.xml "${html[@]}" | sed -n '/^## Detection/,/^## Correct/{/^## Correct/!p}'
+echo "Report: out/campaign.md${html:+, out/campaign.html}; the whole default campaign (2 400 runs,"
+echo "500 days, about a minute): anfis campaign --spec models/campaigns/default.json"
