@@ -54,25 +54,25 @@ class CampaignSpecTest : public test::ScratchDirTest {
  protected:
   CampaignSpecTest() : test::ScratchDirTest("campaign_spec") {}
 
-  // The tiny spec with `from` replaced by `to`, written into the scratch folder next to a copy
-  // of the layout its relative paths need (the spec sits three folders below the root).
+  // The tiny spec with `from` replaced by `to`, written into the scratch folder with its
+  // relative paths made absolute (it no longer sits three folders below the root).
   std::string Edited(const std::string& from, const std::string& to) {
     std::string text = ReadFile(kTiny);
+    for (const char* key :
+         {"models/observers", "models/fdi.json", "models/scenarios/fdi/fdi-no-fault.json"}) {
+      const std::string relative = std::string("../../../") + key;
+      text.replace(text.find(relative), relative.size(), std::filesystem::absolute(key).string());
+    }
     const std::size_t at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
     if (at != std::string::npos) text.replace(at, from.size(), to);
-    const std::string path = "tests/validation/data/edited-" + std::to_string(++edits_) + ".json";
+    const std::string path = (dir_ / ("edited-" + std::to_string(++edits_) + ".json")).string();
     WriteFileAtomically(path, text);
-    written_.push_back(path);
     return path;
-  }
-  ~CampaignSpecTest() override {
-    for (const std::string& p : written_) std::filesystem::remove(p);
   }
 
  private:
   int edits_ = 0;
-  std::vector<std::string> written_;
 };
 
 TEST_F(CampaignSpecTest, LoadsTheTinySpecWithPathsRelativeToIt) {
