@@ -29,3 +29,6 @@ add_test(NAME campaign_ci_sharded_gnu_parallel
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(campaign_ci_sharded_gnu_parallel PROPERTIES
   FIXTURES_REQUIRED campaign_ci_report RUN_SERIAL TRUE)
+# The noise limit of detection: quantile, sigma, the signature's first crossing, campaign runs.
+anfis_add_test(validation_noise_bound_test SOURCES noise_bound_test.cc
+  DEPS anfis_validation anfis_test_support)

@@ -38,6 +38,8 @@ void Finish(ClassFigures* c, const std::vector<double>& t_dt, const std::vector<
   c->f_act = Summarize(c->f_act_delays_s);
   c->identification = Summarize(c->identification_delays_s);
   c->alarm = Summarize(c->alarm_delays_s);
+  c->noise_bound = Summarize(c->noise_bounds_s);
+  c->delay_ratio = Summarize(c->delay_over_bound);
   c->mean_t_dt_s = Mean(t_dt);
   c->mean_t_it_s = Mean(t_it);
   if (runs.empty()) return;
@@ -64,6 +66,10 @@ void Add(const CampaignRecord& r, ClassFigures* c, std::vector<double>* t_dt,
   if (r.onset_s >= 0 && r.f_act_s >= 0) c->f_act_delays_s.push_back(r.f_act_s - r.onset_s);
   if (r.onset_s >= 0 && r.identified_s >= 0) {
     c->identification_delays_s.push_back(r.identified_s - r.onset_s);
+  }
+  if (r.noise_bound_s > 0) {
+    c->noise_bounds_s.push_back(r.noise_bound_s);
+    if (r.identified()) c->delay_over_bound.push_back((r.alarm_s - r.onset_s) / r.noise_bound_s);
   }
   if (r.t_dt_s >= 0) t_dt->push_back(r.t_dt_s);
   if (r.t_it_s >= 0) t_it->push_back(r.t_it_s);
@@ -96,6 +102,7 @@ CampaignFigures ComputeCampaignFigures(const CampaignSpec& spec, const CampaignR
   f.spec = results.header.spec;
   f.description = spec.description;
   f.fdi_code = results.header.fdi_code;
+  f.noise_false_alarm_rate = spec.noise_false_alarm_rate;
   std::vector<double> t_dt[kCampaignFaultCount], t_it[kCampaignFaultCount], all_dt, all_it;
   std::vector<const CampaignRecord*> runs[kCampaignFaultCount], all_runs;
   ClassFigures per[kCampaignFaultCount];
@@ -255,6 +262,31 @@ std::string CampaignMarkdown(const CampaignFigures& f) {
   s += t.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
   s += "For class none (fault-free throughout), \"detected\" counts the runs with a false "
        "alarm.\n\n";
+
+  s += "## Against the noise limit\n\nThe delay the sensor noise allows (a one-sample test at " +
+       FormatShortest(f.noise_false_alarm_rate) +
+       " false alarms per sample on the difference of the readings with and without the fault, "
+       "docs/campaign.md), in s after the onset, and the alarm delay of the correctly identified "
+       "runs over it; median / p95 / max.\n\n";
+  SummaryTable nb({{"class", SummaryTable::Align::kLeft},
+                   {"runs with a bound"},
+                   {"noise bound (s)"},
+                   {"alarm delay / bound"}});
+  auto ratio = [](const Distribution& d) {
+    if (d.n == 0) return std::string("-");
+    return FormatFixedPrintf(d.median, 2) + " / " + FormatFixedPrintf(d.p95, 2) + " / " +
+           FormatFixedPrintf(d.max, 2);
+  };
+  auto bound = [](const Distribution& d) {
+    if (d.n == 0) return std::string("-");
+    return Seconds(d.median) + " / " + Seconds(d.p95) + " / " + Seconds(d.max);
+  };
+  for (const ClassFigures& c : f.classes) {
+    if (c.fault == CampaignFault::kNone) continue;
+    nb.AddRow({CampaignFaultName(c.fault), std::to_string(c.noise_bound.n), bound(c.noise_bound),
+               ratio(c.delay_ratio)});
+  }
+  s += nb.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
 
   s += "## Correct identification by operating point\n\nThe fault runs by their h3 set point at "
        "t = 0, in four equal bands: identified / runs.\n\n";

@@ -133,6 +133,7 @@ CampaignRecord ParseRecord(const LineReader& r) {
   c.r_mi = r.Number("r_mi");
   c.actuator_closeness = r.Number("actuator_closeness");
   c.sensor_closeness = r.Number("sensor_closeness");
+  c.noise_bound_s = r.TimeOrNull("noise_bound_s");
   return c;
 }
 
@@ -198,6 +199,7 @@ std::string CampaignRecordLine(const CampaignRecord& c) {
   j["r_mi"] = c.r_mi;
   j["actuator_closeness"] = c.actuator_closeness;
   j["sensor_closeness"] = c.sensor_closeness;
+  j["noise_bound_s"] = Time(c.noise_bound_s);
   return j.dump() + "\n";
 }
 

@@ -309,6 +309,10 @@ CampaignSpec LoadCampaignSpec(const std::string& path) {
   if (root.Has("fault_free_days")) spec.days = ParseDays(root["fault_free_days"], spec.rig);
   if (spec.scenario_count() == 0) root.Fail("the campaign has no fault run and no day");
   if (root.Has("criteria")) spec.criteria = ParseCriteria(root["criteria"]);
+  if (root.Has("noise_false_alarm_rate")) {
+    spec.noise_false_alarm_rate = root["noise_false_alarm_rate"].NumberInRange(1e-15, 0.5);
+    if (!(spec.noise_false_alarm_rate > 0)) root["noise_false_alarm_rate"].Fail("must be > 0");
+  }
   return spec;
 }
 

@@ -231,7 +231,7 @@ FdiRunSummary RunFdiScenario(const plant::Scenario& s, LoopFdi* fdi, const FdiRu
     in.u1_loop_ma = loop_ma;
     in.h3_ref_cm = r;
     const runtime::FdiOutput<double> out = fdi->Step(in);
-    if (observer != nullptr) observer->OnSample(t, out);
+    if (observer != nullptr) observer->OnSample(t, in, out);
 
     const bool fault_active = sum.fault_at_s >= 0 && plant::Reached(t, sum.fault_at_s, ts);
     if (!fault_active && t >= options.ignore_first_s) {

@@ -39,6 +39,10 @@ struct ClassFigures {
   double mean_t_dt_s = -1, mean_t_it_s = -1;
   double mean_r_fd = 0, mean_r_fi = 0, mean_r_td = 0, mean_r_ti = 0, mean_r_mi = 0;
   int overflows = 0;
+  // Against the noise limit (noise_bound.h): the bound of the runs where it is reached, and the
+  // alarm delay over the bound of the correctly identified ones.
+  std::vector<double> noise_bounds_s, delay_over_bound;
+  Distribution noise_bound, delay_ratio;
 };
 
 // A row of the confusion matrix: the 4 valve faults, a sensor fault on L1-L3, none.
@@ -49,6 +53,7 @@ struct CampaignFigures {
   std::string spec;         // as given in the results' header
   std::string description;  // the spec's
   std::string fdi_code;
+  double noise_false_alarm_rate = 1e-7;  // the spec's, for the noise bound
   int fault_runs = 0, days = 0;
   std::vector<ClassFigures> classes;  // the classes that ran, in CampaignFault order
   ClassFigures overall;               // every fault run with a fault

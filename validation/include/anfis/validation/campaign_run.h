@@ -20,7 +20,9 @@
 //    persistence, sensor = min(1, max over samples and sensors of the smallest ratio of the
 //    three decision functions pointing at that sensor to their thresholds) + longest streak of
 //    such a sensor pattern / sensor persistence. Each is in [0, 2]; 2 means the alarm fired.
-//  - reconfiguration, overflow, settle time and IAE of h3 (FdiRunSummary).
+//  - reconfiguration, overflow, settle time and IAE of h3 (FdiRunSummary);
+//  - noise_bound_s: the detection delay the sensor noise allows (noise_bound.h), from a second
+//    run of the scenario without its fault.
 #pragma once
 
 #include <cstdint>
@@ -83,6 +85,9 @@ struct CampaignRecord {
   double r_fd = 0, r_fi = 0, r_td = 0, r_ti = 0, r_mi = 0;
   double actuator_closeness = 0;
   double sensor_closeness = 0;
+  // The delay the sensor noise allows (noise_bound.h), s after the onset; -1: not reached before
+  // the first alarm, or no fault.
+  double noise_bound_s = -1;
 
   bool detected() const { return alarm != CampaignAlarm::kNone; }
   bool identified() const {

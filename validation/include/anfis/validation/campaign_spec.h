@@ -130,6 +130,8 @@ struct CampaignSpec {
   FaultRunsSpec fault_runs;
   FaultFreeDaysSpec days;
   CampaignCriteria criteria;
+  // The false-alarm probability per sample of the noise bound (noise_bound.h).
+  double noise_false_alarm_rate = 1e-7;
   std::string fingerprint;  // of the spec's text: results of different specs never merge
 
   int scenario_count() const { return fault_runs.count + days.count; }

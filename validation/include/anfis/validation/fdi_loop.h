@@ -129,11 +129,13 @@ struct FdiRunOptions {
 // failed_sensor, reconfigured, cv1_fault, spill_cm3.
 const std::vector<std::string>& FdiTraceColumns();
 
-// Sees every sample of a run, after the FDI's step: its time and the FDI's output.
+// Sees every sample of a run, after the FDI's step: its time, what the FDI got (the measured
+// levels, u1 and u2 as the valves received them, the loop current, the set point) and its output.
 class FdiSampleObserver {
  public:
   virtual ~FdiSampleObserver() = default;
-  virtual void OnSample(double t_s, const runtime::FdiOutput<double>& out) = 0;
+  virtual void OnSample(double t_s, const runtime::FdiInput<double>& in,
+                        const runtime::FdiOutput<double>& out) = 0;
 };
 
 // Runs the scenario with `fdi` in the loop. Throws Error when the scenario is invalid, open loop,

@@ -1,0 +1,82 @@
+// The noise limit of detection (validation/noise_bound.h): the one-sided quantile, the reading's
+// sigma, the first crossing of the signature, and the bound in campaign runs.
+#include "anfis/validation/noise_bound.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/fdi/fdi_observers.h"
+#include "anfis/validation/campaign_run.h"
+#include "anfis/validation/campaign_spec.h"
+#include "anfis/validation/host_fdi.h"
+#include "support/expect_error.h"
+
+namespace anfis::validation {
+namespace {
+
+TEST(NoiseBoundTest, OneSidedQuantileMatchesTheNormalTable) {
+  EXPECT_NEAR(OneSidedQuantile(0.025), 1.959963984540054, 1e-12);
+  EXPECT_NEAR(OneSidedQuantile(1e-7), 5.199337582192817, 1e-9);
+  EXPECT_NEAR(OneSidedQuantile(0.5), 0.0, 1e-12);
+  test::ExpectError([] { OneSidedQuantile(0); }, "noise bound", "outside");
+  test::ExpectError([] { OneSidedQuantile(0.6); }, "noise bound", "outside");
+}
+
+TEST(NoiseBoundTest, TheReadingSigmaAddsTheAdcStep) {
+  plant::Scenario s;
+  s.sim.sensors[0].noise_std_cm = 0.05;
+  s.sim.sensors[1].noise_std_cm = 0.05;
+  s.sim.sensors[1].quantize = true;  // 12 bits over 60 cm
+  EXPECT_DOUBLE_EQ(ReadingSigmaCm(s, 0), 0.05);
+  const double q = 60.0 / 4095.0;
+  EXPECT_NEAR(ReadingSigmaCm(s, 1), std::sqrt(0.0025 + q * q / 12), 1e-15);
+  EXPECT_EQ(ReadingSigmaCm(s, 2), 0.0);
+}
+
+TEST(NoiseBoundTest, TheBoundIsTheFirstSampleTheSignatureReachesZSigma) {
+  plant::Scenario s;
+  for (auto& o : s.sim.sensors) o.noise_std_cm = 0.05;
+  s.sim.sample_time_s = 1;
+  const double z = OneSidedQuantile(1e-7);  // threshold 0.26 cm
+  std::vector<std::array<double, 3>> twin(8, {20, 20, 20}), faulty = twin;
+  for (std::size_t k = 0; k < faulty.size(); ++k) faulty[k][0] += 0.1 * static_cast<double>(k);
+  EXPECT_EQ(NoiseLimitedDelay(s, faulty, twin, 1e-7), 3);  // 0.3 >= 0.26 at k = 3
+  faulty = twin;
+  faulty[5][2] -= 1.001 * z * 0.05;  // just over the threshold, either sign
+  EXPECT_EQ(NoiseLimitedDelay(s, faulty, twin, 1e-7), 5);
+  faulty[5][2] = 20 - 0.9 * z * 0.05;
+  EXPECT_EQ(NoiseLimitedDelay(s, faulty, twin, 1e-7), -1);
+  s.sim.sensors[1].noise_std_cm = 0;  // a noise-free sensor: any difference counts
+  faulty = twin;
+  faulty[6][1] += 1e-9;
+  EXPECT_EQ(NoiseLimitedDelay(s, faulty, twin, 1e-7), 6);
+}
+
+TEST(NoiseBoundTest, CampaignRunsCarryTheirBound) {
+  const CampaignSpec spec = LoadCampaignSpec("tests/validation/data/tiny-campaign.json");
+  const FdiConfig config = LoadFdiConfig(spec.fdi_path);
+  const HostCampaignFdi fdi(FdiObserverSet::Load(spec.models_dir, config.sample_time_s,
+                                                 config.band_min_cm, config.band_max_cm),
+                            config);
+  CampaignRunOptions o;
+  o.jobs = 2;
+  for (const CampaignRecord& r : RunCampaign(spec, fdi, o)) {
+    if (r.day || r.fault == CampaignFault::kNone) {
+      EXPECT_EQ(r.noise_bound_s, -1) << r.index;
+    } else if (r.fault == CampaignFault::kControllerFailure) {
+      EXPECT_EQ(r.noise_bound_s, 1) << r.index;
+    } else if (r.fault == CampaignFault::kStuckAtMaximum ||
+               r.fault == CampaignFault::kStuckAtMinimum) {
+      // A valve stuck at an end moves h1 by a few tenths of a cm within seconds.
+      EXPECT_GE(r.noise_bound_s, 1) << r.index;
+      EXPECT_LE(r.noise_bound_s, 20) << r.index;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace anfis::validation
