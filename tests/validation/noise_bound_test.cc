@@ -10,6 +10,7 @@
 
 #include "anfis/core/fdi/fdi_config.h"
 #include "anfis/core/fdi/fdi_observers.h"
+#include "anfis/plant/scenario.h"
 #include "anfis/validation/campaign_run.h"
 #include "anfis/validation/campaign_spec.h"
 #include "anfis/validation/host_fdi.h"
@@ -75,6 +76,30 @@ TEST(NoiseBoundTest, CampaignRunsCarryTheirBound) {
       EXPECT_GE(r.noise_bound_s, 1) << r.index;
       EXPECT_LE(r.noise_bound_s, 20) << r.index;
     }
+  }
+}
+
+// The figure: with 0.05 cm of noise, stuck at maximum at 150 s moves h1 by 0.27 cm
+// (5.2 sigma) about 3 s after the onset; the bound of the paper's scenario says the same.
+TEST(NoiseBoundTest, ThePaperScenariosBoundsAreAFewSeconds) {
+  const FdiConfig config = LoadFdiConfig("models/fdi.json");
+  const HostFdiFactory factory(FdiObserverSet::Load("models/observers", config.sample_time_s,
+                                                    config.band_min_cm, config.band_max_cm),
+                               config);
+  FdiRunOptions o;
+  for (const char* name : {"stuck-at-maximum", "stuck-at-minimum", "controller-failure"}) {
+    const plant::Scenario s =
+        plant::LoadScenario(std::string("models/scenarios/fdi/fdi-") + name + ".json");
+    EXPECT_EQ(FirstFaultOnset(s), 150) << name;
+    EXPECT_EQ(FirstFaultOnset(WithoutFaults(s)), -1) << name;
+    EXPECT_EQ(WithoutFaults(s).events.size() + 1, s.events.size()) << name;
+    auto fdi = factory.Make(true);
+    Log trace;
+    RunFdiScenario(s, fdi.get(), o, &trace);
+    auto twin = factory.Make(true);
+    const double bound = ScenarioNoiseBound(s, trace, twin.get(), o);
+    EXPECT_GE(bound, 1) << name;
+    EXPECT_LE(bound, 5) << name;
   }
 }
 

@@ -8,6 +8,7 @@
 #include "anfis/core/util/json_cursor.h"
 #include "anfis/core/util/number_format.h"
 #include "anfis/report/junit.h"
+#include "anfis/validation/noise_bound.h"
 
 namespace anfis::validation {
 
@@ -134,6 +135,10 @@ ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory
     FdiRunOptions quiet = spec.run_options;
     quiet.keep_trace = false;
     r.without_reconfiguration = RunFdiScenario(run.scenario, without.get(), quiet, nullptr);
+    if (FirstFaultOnset(run.scenario) >= 0) {
+      auto twin = factory.Make(true);
+      r.noise_bound_s = ScenarioNoiseBound(run.scenario, r.trace, twin.get(), spec.run_options);
+    }
     r.failures = CheckRun(run, r.with_reconfiguration);
     sum.failures += static_cast<int>(r.failures.size());
     if (progress != nullptr) {
@@ -198,6 +203,7 @@ std::string ValidationSummary::Table() const {
                       {"alarm [s]"},
                       {"delay [s]"},
                       {"paper delay [s]"},
+                      {"noise bound [s]"},
                       {"reconfigured [s]"},
                       {"settled [s]"},
                       {"IAE h3 with / without reconf. [cm.s]"},
@@ -207,20 +213,20 @@ std::string ValidationSummary::Table() const {
   for (const ValidationRunResult& r : runs) {
     const FdiRunSummary& w = r.with_reconfiguration;
     const FdiRunSummary& wo = r.without_reconfiguration;
-    table.AddRow({w.name, Fixed(w.fault_at_s, 0), Fixed(w.detection_s, 0), Fixed(w.candidate_s, 0),
-                  ActuatorFaultName(w.alarm) +
-                      (w.alarm == r.run->expect
-                           ? std::string()
-                           : " (expected " + std::string(ActuatorFaultName(r.run->expect)) + ")"),
-                  SensorName(w.sensor_alarm) +
-                      (w.sensor_alarm_s >= 0 ? " at " + Fixed(w.sensor_alarm_s, 0) + " s" : ""),
-                  Fixed(w.alarm_s, 0), Fixed(Delay(w, w.alarm_s), 0),
-                  Fixed(r.run->paper_alarm_delay_s, 0), Fixed(w.reconfigured_s, 0),
-                  Fixed(w.settled_s, 0), Fixed(w.iae_h3_cm_s, 0) + " / " + Fixed(wo.iae_h3_cm_s, 0),
-                  Fixed(w.peak_levels_cm[0], 1) + "/" + Fixed(w.peak_levels_cm[1], 1) + "/" +
-                      Fixed(w.peak_levels_cm[2], 1),
-                  w.overflowed ? "yes" : "no",
-                  r.failures.empty() ? "pass" : "FAIL: " + r.failures[0]});
+    table.AddRow(
+        {w.name, Fixed(w.fault_at_s, 0), Fixed(w.detection_s, 0), Fixed(w.candidate_s, 0),
+         ActuatorFaultName(w.alarm) +
+             (w.alarm == r.run->expect
+                  ? std::string()
+                  : " (expected " + std::string(ActuatorFaultName(r.run->expect)) + ")"),
+         SensorName(w.sensor_alarm) +
+             (w.sensor_alarm_s >= 0 ? " at " + Fixed(w.sensor_alarm_s, 0) + " s" : ""),
+         Fixed(w.alarm_s, 0), Fixed(Delay(w, w.alarm_s), 0), Fixed(r.run->paper_alarm_delay_s, 0),
+         Fixed(r.noise_bound_s, 0), Fixed(w.reconfigured_s, 0), Fixed(w.settled_s, 0),
+         Fixed(w.iae_h3_cm_s, 0) + " / " + Fixed(wo.iae_h3_cm_s, 0),
+         Fixed(w.peak_levels_cm[0], 1) + "/" + Fixed(w.peak_levels_cm[1], 1) + "/" +
+             Fixed(w.peak_levels_cm[2], 1),
+         w.overflowed ? "yes" : "no", r.failures.empty() ? "pass" : "FAIL: " + r.failures[0]});
   }
   std::string t = table.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact);
   if (campaign_run) {

@@ -53,4 +53,60 @@ double NoiseLimitedDelay(const plant::Scenario& s, const std::vector<std::array<
   return -1;
 }
 
+double FirstFaultOnset(const plant::Scenario& s) {
+  for (const plant::ScenarioEvent& e : s.events) {
+    const bool valve =
+        e.type == plant::EventType::kValveFault && e.valve_fault != plant::ValveFault::kNone;
+    const bool sensor =
+        e.type == plant::EventType::kSensorFault && e.sensor_fault != plant::SensorFault::kNone;
+    if (valve || sensor) return e.t_s;
+  }
+  return -1;
+}
+
+plant::Scenario WithoutFaults(const plant::Scenario& s) {
+  plant::Scenario twin = s;
+  twin.events.clear();
+  for (const plant::ScenarioEvent& e : s.events) {
+    if (e.type != plant::EventType::kValveFault && e.type != plant::EventType::kSensorFault) {
+      twin.events.push_back(e);
+    }
+  }
+  return twin;
+}
+
+std::vector<std::array<double, 3>> ReadingsAfterOnset(const Log& trace, double onset_s) {
+  const std::vector<double>& t = trace.Column("t_s");
+  const std::vector<double>* h[3] = {&trace.Column("h1_cm"), &trace.Column("h2_cm"),
+                                     &trace.Column("h3_cm")};
+  const std::vector<double>& alarm = trace.Column("alarm");
+  const std::vector<double>& failed = trace.Column("failed_sensor");
+  const double ts = trace.SampleTime();
+  std::vector<std::array<double, 3>> out;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < onset_s - 1e-9 * ts) continue;
+    out.push_back({(*h[0])[k], (*h[1])[k], (*h[2])[k]});
+    if (alarm[k] != 0 || failed[k] >= 0) break;
+  }
+  return out;
+}
+
+double ScenarioNoiseBound(const plant::Scenario& s, const Log& faulty_trace, LoopFdi* twin_fdi,
+                          const FdiRunOptions& options, double alpha) {
+  const double onset = FirstFaultOnset(s);
+  if (onset < 0) return -1;
+  for (const plant::ScenarioEvent& e : s.events) {
+    if (e.type == plant::EventType::kValveFault &&
+        e.valve_fault == plant::ValveFault::kControllerFailure && e.t_s == onset) {
+      return s.sim.sample_time_s;  // the loop current falls to 0 mA at the onset
+    }
+  }
+  FdiRunOptions o = options;
+  o.keep_trace = true;
+  Log twin_trace;
+  RunFdiScenario(WithoutFaults(s), twin_fdi, o, &twin_trace);
+  return NoiseLimitedDelay(s, ReadingsAfterOnset(faulty_trace, onset),
+                           ReadingsAfterOnset(twin_trace, onset), alpha);
+}
+
 }  // namespace anfis::validation

@@ -34,6 +34,9 @@ struct ValidationRunResult {
   FdiRunSummary without_reconfiguration;
   std::vector<std::string> failures;  // empty: passed
   Log trace;                          // with reconfiguration
+  // The delay the sensor noise allows after the first fault (noise_bound.h, alpha 1e-7), s; -1
+  // without a fault or when not reached before the alarm.
+  double noise_bound_s = -1;
 };
 
 // One random day that raised an alarm. Times in s, -1 when that alarm did not happen.

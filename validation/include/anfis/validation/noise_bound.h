@@ -22,7 +22,9 @@
 #include <array>
 #include <vector>
 
+#include "anfis/core/log/log.h"
 #include "anfis/plant/scenario.h"
+#include "anfis/validation/fdi_loop.h"
 
 namespace anfis::validation {
 
@@ -36,5 +38,21 @@ double ReadingSigmaCm(const plant::Scenario& s, int sensor);
 // (equal lengths, or the shorter is used), with sample time ts. -1: not reached.
 double NoiseLimitedDelay(const plant::Scenario& s, const std::vector<std::array<double, 3>>& faulty,
                          const std::vector<std::array<double, 3>>& twin, double alpha);
+
+// The time of the scenario's first fault event (a CV1 fault other than "none", or a sensor
+// fault), -1 when it has none; and the scenario without its fault events (the twin).
+double FirstFaultOnset(const plant::Scenario& s);
+plant::Scenario WithoutFaults(const plant::Scenario& s);
+
+// The readings h1_cm..h3_cm of a closed-loop trace (fdi_loop.h) from onset_s on, up to the first
+// sample with an alarm (columns alarm, failed_sensor) included. Throws Error when a column is
+// missing.
+std::vector<std::array<double, 3>> ReadingsAfterOnset(const Log& trace, double onset_s);
+
+// The bound of one scenario (the validator's runs): `faulty_trace` is the trace of its run, the
+// twin runs without the faults with `twin_fdi` in the loop (with `options`, trace kept). A
+// controller failure's bound is one sample; -1 without a fault or when it is not reached.
+double ScenarioNoiseBound(const plant::Scenario& s, const Log& faulty_trace, LoopFdi* twin_fdi,
+                          const FdiRunOptions& options, double alpha = 1e-7);
 
 }  // namespace anfis::validation
