@@ -153,14 +153,20 @@ CampaignFigures ComputeCampaignFigures(const CampaignSpec& spec, const CampaignR
   for (int b = 0; b <= 4; ++b) f.band_edges_cm[b] = lo + (hi - lo) * b / 4.0;
   for (const ClassFigures& c : f.classes) {
     std::array<int, 4> ide{0, 0, 0, 0}, band{0, 0, 0, 0};
+    std::array<std::vector<double>, 4> bounds;
     for (const CampaignRecord& r : results.records) {
       if (r.day || r.fault != c.fault) continue;
-      const int b = hi > lo ? std::min(3, static_cast<int>(4 * (r.h3_cm - lo) / (hi - lo))) : 0;
-      ++band[static_cast<std::size_t>(b)];
-      if (r.identified()) ++ide[static_cast<std::size_t>(b)];
+      const auto b = static_cast<std::size_t>(
+          hi > lo ? std::min(3, static_cast<int>(4 * (r.h3_cm - lo) / (hi - lo))) : 0);
+      ++band[b];
+      if (r.identified()) ++ide[b];
+      if (r.noise_bound_s > 0) bounds[b].push_back(r.noise_bound_s);
     }
     f.band_identified.push_back(ide);
     f.band_runs.push_back(band);
+    std::array<double, 4> medians{};
+    for (std::size_t b = 0; b < 4; ++b) medians[b] = Quantile(bounds[b], 0.5);
+    f.band_noise_bound.push_back(medians);
   }
 
   // Worst cases.
@@ -302,6 +308,15 @@ std::string CampaignMarkdown(const CampaignFigures& f) {
     op.AddRow(row_cells);
   }
   s += op.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
+  s += "The median noise bound (s after the onset) in the same bands:\n\n";
+  SummaryTable nbo(bands);
+  for (std::size_t k = 0; k < f.classes.size(); ++k) {
+    if (f.classes[k].fault == CampaignFault::kNone) continue;
+    std::vector<std::string> row_cells = {CampaignFaultName(f.classes[k].fault)};
+    for (std::size_t b = 0; b < 4; ++b) row_cells.push_back(Seconds(f.band_noise_bound[k][b]));
+    nbo.AddRow(row_cells);
+  }
+  s += nbo.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
 
   s += "## DAMADICS indices (means over the runs)\n\n";
   s += "t_dt, t_it: s from the onset to the last rising edge of F_ACT and of the alarm naming "

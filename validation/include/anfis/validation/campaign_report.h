@@ -85,6 +85,8 @@ struct CampaignFigures {
   // four equal bands of their range; per class (as `classes`) and band, identified and runs.
   double band_edges_cm[5] = {0, 0, 0, 0, 0};
   std::vector<std::array<int, 4>> band_identified, band_runs;
+  // The median noise bound (s) per class and band (NaN where no run reaches one).
+  std::vector<std::array<double, 4>> band_noise_bound;
   // Criteria of the spec: what is required (the JUnit testcase's name) and what was measured.
   struct Criterion {
     std::string name;      // "stuck_at_minimum: detection rate >= 77.0 %"
