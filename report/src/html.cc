@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "anfis/core/util/error.h"
+#include "markup_entity.h"
 
 namespace anfis {
 namespace {
@@ -122,30 +123,14 @@ std::string HtmlEscape(const std::string& text) {
   out.reserve(text.size());
   for (const char ch : text) {
     const auto u = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        if ((u < 0x20 && ch != '\t' && ch != '\n' && ch != '\r') || u == 0x7f) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\x%02X", u);
-          out += buffer;
-        } else {
-          out += ch;
-        }
+    if (const char* entity = report_internal::MarkupEntity(ch, true)) {
+      out += entity;
+    } else if ((u < 0x20 && ch != '\t' && ch != '\n' && ch != '\r') || u == 0x7f) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\x%02X", u);
+      out += buffer;
+    } else {
+      out += ch;
     }
   }
   return out;

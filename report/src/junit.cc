@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "markup_entity.h"
+
 namespace anfis {
 
 std::string XmlAttributeEscape(const std::string& s) {
@@ -18,21 +20,11 @@ std::string XmlAttributeEscape(const std::string& s) {
       out += buf;
       continue;
     }
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
+    const char* entity = report_internal::MarkupEntity(c, false);
+    if (entity != nullptr) {
+      out += entity;
+    } else {
+      out += c;
     }
   }
   return out;

@@ -276,7 +276,8 @@ class HtmlPictureTest : public test::ScratchDirTest {
 };
 
 TEST_F(HtmlPictureTest, GnuplotPicturesEmbedAsValidMarkup) {
-  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
+  // gnuplot is a dependency (scripts/install-deps.sh): its absence is a failure, not a skip.
+  ASSERT_TRUE(GnuplotAvailable()) << "gnuplot is not installed (Debian: gnuplot-nox)";
   PlotScript script;
   script.body = "set title 'two'\nplot '-' using 1:2 with linespoints title 'a'\n0 1\n1 2\ne\n";
   script.width_px = 400;

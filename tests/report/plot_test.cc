@@ -308,7 +308,8 @@ TEST_F(RenderTest, MissingGnuplotNamesTheOutputAndKeepsTheOldFile) {
 }
 
 TEST_F(RenderTest, MembershipFunctionsAsPng) {
-  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
+  // gnuplot is a dependency (scripts/install-deps.sh): its absence is a failure, not a skip.
+  ASSERT_TRUE(GnuplotAvailable()) << "gnuplot is not installed (Debian: gnuplot-nox)";
   const std::string path = dir_ + "/mfs.png";
   PlotMembershipFunctions(TwoInputModel(), path);
   const std::string png = ReadFile(path);
@@ -318,7 +319,8 @@ TEST_F(RenderTest, MembershipFunctionsAsPng) {
 }
 
 TEST_F(RenderTest, ExampleModelsAndTraceAsPngAndSvg) {
-  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
+  // gnuplot is a dependency (scripts/install-deps.sh): its absence is a failure, not a skip.
+  ASSERT_TRUE(GnuplotAvailable()) << "gnuplot is not installed (Debian: gnuplot-nox)";
   PlotMembershipFunctions(LoadModel("models/examples/x32_observer.json"), dir_ + "/x32.png");
   PlotMembershipFunctions(LoadModel("models/examples/static_grid.json"), dir_ + "/grid.svg");
   PlotTraces(SmallLog(), {{{"h2_cm", "x23_hat"}, ""}}, dir_ + "/trace.png");
@@ -329,7 +331,8 @@ TEST_F(RenderTest, ExampleModelsAndTraceAsPngAndSvg) {
 }
 
 TEST_F(RenderTest, GnuplotErrorIsReportedAndTheOldFileKept) {
-  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
+  // gnuplot is a dependency (scripts/install-deps.sh): its absence is a failure, not a skip.
+  ASSERT_TRUE(GnuplotAvailable()) << "gnuplot is not installed (Debian: gnuplot-nox)";
   const std::string path = dir_ + "/bad.png";
   WriteFileAtomically(path, "old");
   PlotScript s;

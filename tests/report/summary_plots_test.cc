@@ -234,7 +234,8 @@ class SummaryPlotRenderTest : public test::ScratchDirTest {
 };
 
 TEST_F(SummaryPlotRenderTest, EveryPlotAsSvgAndPng) {
-  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
+  // gnuplot is a dependency (scripts/install-deps.sh): its absence is a failure, not a skip.
+  ASSERT_TRUE(GnuplotAvailable()) << "gnuplot is not installed (Debian: gnuplot-nox)";
   PlotOptions o;
   o.title = "FDI campaign";
   const std::string cdf = RenderBoth(CdfPlotScript(Delays(), "alarm delay (s)", o), "cdf");

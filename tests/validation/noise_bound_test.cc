@@ -94,10 +94,11 @@ TEST(NoiseBoundTest, ThePaperScenariosBoundsAreAFewSeconds) {
     EXPECT_EQ(FirstFaultOnset(WithoutFaults(s)), -1) << name;
     EXPECT_EQ(WithoutFaults(s).events.size() + 1, s.events.size()) << name;
     auto fdi = factory.Make(true);
-    Log trace;
-    RunFdiScenario(s, fdi.get(), o, &trace);
+    ReadingsRecorder readings(150, 1);
+    RunFdiScenario(s, fdi.get(), o, nullptr, &readings);
+    EXPECT_GT(readings.readings().size(), 1u) << name;
     auto twin = factory.Make(true);
-    const double bound = ScenarioNoiseBound(s, trace, twin.get(), o);
+    const double bound = ScenarioNoiseBound(s, readings.readings(), twin.get(), o);
     EXPECT_GE(bound, 1) << name;
     EXPECT_LE(bound, 5) << name;
   }

@@ -67,7 +67,8 @@ class RecordObserver : public FdiSampleObserver {
         ignore_first_s_(ignore_first_s),
         onset_(r->onset_s < 0 ? std::numeric_limits<double>::infinity() : r->onset_s),
         expected_(ExpectedCampaignAlarm(r->fault, r->sensor)),
-        expected_actuator_(ExpectedActuator(r->fault)) {}
+        expected_actuator_(ExpectedActuator(r->fault)),
+        readings_(onset_, ts) {}
 
   void OnSample(double t, const runtime::FdiInput<double>& in,
                 const runtime::FdiOutput<double>& out) override {
@@ -91,8 +92,8 @@ class RecordObserver : public FdiSampleObserver {
     const bool wrong_up =
         (out.alarm != ActuatorFault::kNone && FromActuator(out.alarm) != expected_) ||
         (out.failed_sensor >= 0 && FromSensor(out.failed_sensor) != expected_);
+    readings_.OnSample(t, in, out);
     if (!post) {
-      alarm_up_before_ = any_up;
       ++pre_samples_;
       if (out.f_act) ++pre_f_act_;
       if (any_up) ++pre_alarm_;
@@ -102,8 +103,6 @@ class RecordObserver : public FdiSampleObserver {
       return;
     }
     ++post_samples_;
-    if (!alarm_up_before_) readings_.push_back({in.h_cm[0], in.h_cm[1], in.h_cm[2]});
-    alarm_up_before_ = any_up;
     if (out.f_act) {
       ++post_f_act_;
       if (r_->f_act_s < 0) r_->f_act_s = t;
@@ -126,7 +125,7 @@ class RecordObserver : public FdiSampleObserver {
   }
 
   // The readings from the onset up to the first alarm (noise_bound.h).
-  const std::vector<std::array<double, 3>>& readings() const { return readings_; }
+  const std::vector<std::array<double, 3>>& readings() const { return readings_.readings(); }
 
   void Finish() {
     if (pre_samples_ > 0) {
@@ -181,7 +180,6 @@ class RecordObserver : public FdiSampleObserver {
 
   CampaignRecord* r_;
   const runtime::FdiParameters<double>& p_;
-  bool alarm_up_before_ = false;
   double ts_, ignore_first_s_, onset_;
   CampaignAlarm expected_;
   ActuatorFault expected_actuator_;
@@ -195,25 +193,7 @@ class RecordObserver : public FdiSampleObserver {
   long long candidate_run_ = 0, longest_candidate_ = 0;
   long long sensor_run_ = 0, longest_sensor_ = 0;
   int sensor_pattern_ = -1;
-  std::vector<std::array<double, 3>> readings_;
-};
-
-// The readings of a run from `onset_s` on, up to its first alarm: the fault-free twin's
-// (noise_bound.h).
-class ReadingsObserver : public FdiSampleObserver {
- public:
-  explicit ReadingsObserver(double onset_s, double ts) : onset_(onset_s), ts_(ts) {}
-  void OnSample(double t, const runtime::FdiInput<double>& in,
-                const runtime::FdiOutput<double>& out) override {
-    if (t >= onset_ - 1e-9 * ts_ && !alarm_up_)
-      readings.push_back({in.h_cm[0], in.h_cm[1], in.h_cm[2]});
-    alarm_up_ = out.alarm != ActuatorFault::kNone || out.failed_sensor >= 0;
-  }
-  std::vector<std::array<double, 3>> readings;
-
- private:
-  double onset_, ts_;
-  bool alarm_up_ = false;
+  ReadingsRecorder readings_;
 };
 
 }  // namespace
@@ -280,19 +260,10 @@ CampaignRecord RunCampaignScenario(const CampaignSpec& spec, const CampaignDraw&
   }
   // Fault-free time: up to the onset, or the whole run.
   r.fault_free_h = (r.onset_s >= 0 ? r.onset_s : s.duration_s) / 3600.0;
-  if (draw.fault == CampaignFault::kControllerFailure) {
-    r.noise_bound_s = s.sim.sample_time_s;  // the loop current falls to 0 mA at the onset
-  } else if (!draw.day && draw.fault != CampaignFault::kNone) {
-    CampaignDraw twin = draw;
-    twin.fault = CampaignFault::kNone;
-    twin.sensor = -1;
-    twin.sensor_value = 0;
-    const plant::Scenario ts = BuildCampaignScenario(spec, twin);
-    ReadingsObserver readings(draw.onset_s, ts.sim.sample_time_s);
-    std::unique_ptr<LoopFdi> twin_fdi = factory.Make(ts.control.u2_held_pct);
-    RunFdiScenario(ts, twin_fdi.get(), options, nullptr, &readings);
-    r.noise_bound_s =
-        NoiseLimitedDelay(s, observer.readings(), readings.readings, spec.noise_false_alarm_rate);
+  if (r.onset_s >= 0) {
+    std::unique_ptr<LoopFdi> twin_fdi = factory.Make(s.control.u2_held_pct);
+    r.noise_bound_s = ScenarioNoiseBound(s, observer.readings(), twin_fdi.get(), options,
+                                         spec.noise_false_alarm_rate);
   }
   r.reconfigured_s = sum.reconfigured_s;
   r.overflow = sum.overflowed;

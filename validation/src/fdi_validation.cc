@@ -130,14 +130,18 @@ ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory
     ValidationRunResult r;
     r.run = &run;
     auto with = factory.Make(true);
-    r.with_reconfiguration = RunFdiScenario(run.scenario, with.get(), spec.run_options, &r.trace);
+    const double onset = FirstFaultOnset(run.scenario);
+    ReadingsRecorder readings(onset, run.scenario.sim.sample_time_s);
+    r.with_reconfiguration =
+        RunFdiScenario(run.scenario, with.get(), spec.run_options, &r.trace, &readings);
     auto without = factory.Make(false);
     FdiRunOptions quiet = spec.run_options;
     quiet.keep_trace = false;
     r.without_reconfiguration = RunFdiScenario(run.scenario, without.get(), quiet, nullptr);
-    if (FirstFaultOnset(run.scenario) >= 0) {
+    if (onset >= 0) {
       auto twin = factory.Make(true);
-      r.noise_bound_s = ScenarioNoiseBound(run.scenario, r.trace, twin.get(), spec.run_options);
+      r.noise_bound_s =
+          ScenarioNoiseBound(run.scenario, readings.readings(), twin.get(), spec.run_options);
     }
     r.failures = CheckRun(run, r.with_reconfiguration);
     sum.failures += static_cast<int>(r.failures.size());

@@ -28,6 +28,9 @@ namespace {
 
 constexpr int kShimAbi = 1;
 
+// The six characters mkdtemp(3) requires at the end of its template and replaces.
+constexpr char kMkdtempSuffix[] = "XXXXXX";
+
 // The C shim compiled with the generated code: create, initialise and step the generated
 // FdiSystem in memory the host provides, in double at the interface.
 constexpr char kShim[] =
@@ -134,9 +137,10 @@ class GeneratedFactory : public CampaignFdiFactory {
     options.scalar = float_ ? codegen::Scalar::kFloat : codegen::Scalar::kDouble;
     const codegen::EmitSummary emitted = codegen::EmitFdi(set, config_, options);
 
-    const char* tmp = std::getenv("TMPDIR");
-    std::string pattern =
-        std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/anfis-campaign-XXXXXX";
+    // A fresh folder from mkdtemp(3), which replaces the template's trailing six characters.
+    const std::string pattern =
+        (std::filesystem::temp_directory_path() / (std::string("anfis-campaign-") + kMkdtempSuffix))
+            .string();
     std::vector<char> buf(pattern.begin(), pattern.end());
     buf.push_back('\0');
     if (::mkdtemp(buf.data()) == nullptr) {

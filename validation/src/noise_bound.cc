@@ -75,23 +75,16 @@ plant::Scenario WithoutFaults(const plant::Scenario& s) {
   return twin;
 }
 
-std::vector<std::array<double, 3>> ReadingsAfterOnset(const Log& trace, double onset_s) {
-  const std::vector<double>& t = trace.Column("t_s");
-  const std::vector<double>* h[3] = {&trace.Column("h1_cm"), &trace.Column("h2_cm"),
-                                     &trace.Column("h3_cm")};
-  const std::vector<double>& alarm = trace.Column("alarm");
-  const std::vector<double>& failed = trace.Column("failed_sensor");
-  const double ts = trace.SampleTime();
-  std::vector<std::array<double, 3>> out;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t[k] < onset_s - 1e-9 * ts) continue;
-    out.push_back({(*h[0])[k], (*h[1])[k], (*h[2])[k]});
-    if (alarm[k] != 0 || failed[k] >= 0) break;
+void ReadingsRecorder::OnSample(double t_s, const runtime::FdiInput<double>& in,
+                                const runtime::FdiOutput<double>& out) {
+  if (t_s >= onset_ - 1e-9 * ts_ && !alarm_up_) {
+    readings_.push_back({in.h_cm[0], in.h_cm[1], in.h_cm[2]});
   }
-  return out;
+  alarm_up_ = out.alarm != runtime::ActuatorFault::kNone || out.failed_sensor >= 0;
 }
 
-double ScenarioNoiseBound(const plant::Scenario& s, const Log& faulty_trace, LoopFdi* twin_fdi,
+double ScenarioNoiseBound(const plant::Scenario& s,
+                          const std::vector<std::array<double, 3>>& faulty, LoopFdi* twin_fdi,
                           const FdiRunOptions& options, double alpha) {
   const double onset = FirstFaultOnset(s);
   if (onset < 0) return -1;
@@ -101,12 +94,12 @@ double ScenarioNoiseBound(const plant::Scenario& s, const Log& faulty_trace, Loo
       return s.sim.sample_time_s;  // the loop current falls to 0 mA at the onset
     }
   }
+  const plant::Scenario twin = WithoutFaults(s);
+  ReadingsRecorder recorder(onset, twin.sim.sample_time_s);
   FdiRunOptions o = options;
-  o.keep_trace = true;
-  Log twin_trace;
-  RunFdiScenario(WithoutFaults(s), twin_fdi, o, &twin_trace);
-  return NoiseLimitedDelay(s, ReadingsAfterOnset(faulty_trace, onset),
-                           ReadingsAfterOnset(twin_trace, onset), alpha);
+  o.keep_trace = false;
+  RunFdiScenario(twin, twin_fdi, o, nullptr, &recorder);
+  return NoiseLimitedDelay(s, faulty, recorder.readings(), alpha);
 }
 
 }  // namespace anfis::validation

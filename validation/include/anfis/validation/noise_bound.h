@@ -22,7 +22,6 @@
 #include <array>
 #include <vector>
 
-#include "anfis/core/log/log.h"
 #include "anfis/plant/scenario.h"
 #include "anfis/validation/fdi_loop.h"
 
@@ -44,15 +43,26 @@ double NoiseLimitedDelay(const plant::Scenario& s, const std::vector<std::array<
 double FirstFaultOnset(const plant::Scenario& s);
 plant::Scenario WithoutFaults(const plant::Scenario& s);
 
-// The readings h1_cm..h3_cm of a closed-loop trace (fdi_loop.h) from onset_s on, up to the first
-// sample with an alarm (columns alarm, failed_sensor) included. Throws Error when a column is
-// missing.
-std::vector<std::array<double, 3>> ReadingsAfterOnset(const Log& trace, double onset_s);
+// Records a run's readings L1-L3 from onset_s on, up to its first alarm (actuator or sensor)
+// included: the faulty run's and its twin's, for NoiseLimitedDelay.
+class ReadingsRecorder : public FdiSampleObserver {
+ public:
+  ReadingsRecorder(double onset_s, double ts) : onset_(onset_s), ts_(ts) {}
+  void OnSample(double t_s, const runtime::FdiInput<double>& in,
+                const runtime::FdiOutput<double>& out) override;
+  const std::vector<std::array<double, 3>>& readings() const { return readings_; }
 
-// The bound of one scenario (the validator's runs): `faulty_trace` is the trace of its run, the
-// twin runs without the faults with `twin_fdi` in the loop (with `options`, trace kept). A
-// controller failure's bound is one sample; -1 without a fault or when it is not reached.
-double ScenarioNoiseBound(const plant::Scenario& s, const Log& faulty_trace, LoopFdi* twin_fdi,
+ private:
+  double onset_, ts_;
+  bool alarm_up_ = false;
+  std::vector<std::array<double, 3>> readings_;
+};
+
+// The bound of scenario `s` whose run with the fault gave `faulty` (a ReadingsRecorder's from
+// FirstFaultOnset(s)): its twin WithoutFaults(s) runs with `twin_fdi` in the loop. A controller
+// failure's bound is one sample; -1 without a fault or when the bound is not reached.
+double ScenarioNoiseBound(const plant::Scenario& s,
+                          const std::vector<std::array<double, 3>>& faulty, LoopFdi* twin_fdi,
                           const FdiRunOptions& options, double alpha = 1e-7);
 
 }  // namespace anfis::validation
