@@ -275,7 +275,10 @@ std::size_t StateBytesBound(std::size_t scalar_bytes, std::size_t max_lag, std::
       kWordBytes + history * signals * scalar_bytes + 2 * kWordBytes + scalar_bytes, kWordBytes);
   // Ring of rewind + 1 samples with their set points.
   const std::size_t ring = (rewind + 1) * signals * scalar_bytes;
-  return RoundUp(kObservers * observer + ring + kFixedBytes, kWordBytes);
+  // The one-step detector: its residual ring, scales and deviations (one_step_detector.h).
+  const std::size_t one_step =
+      (runtime::kOneStepMaxWindow * 3 + runtime::kOneStepMaxBias) * scalar_bytes;
+  return RoundUp(kObservers * observer + ring + one_step + kFixedBytes, kWordBytes);
 }
 
 std::vector<EmittedFile> EmitCInterface(const EmitSummary& fdi, const FdiConfig& config,

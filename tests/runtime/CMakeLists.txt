@@ -17,6 +17,12 @@ anfis_add_test(runtime_sugeno_fast_test SOURCES sugeno_fast_test.cc DEPS anfis_r
 # checks, heap accounting.
 anfis_add_test(runtime_dedicated_observer_test SOURCES dedicated_observer_test.cc
   DEPS anfis_runtime anfis_core anfis_test_heap)
+# The one-step change detector (one_step_detector.h): deviations and statistic by hand, bias
+# removal, a ramp's detection and change time, Gaussian false alarms, invalid and non-finite input.
+anfis_add_test(runtime_one_step_detector_test SOURCES one_step_detector_test.cc DEPS anfis_runtime)
+# The one-step multiple-model identification (one_step_mmo.h): paths and tests by hand, the
+# disturbance test, the horizon, non-finite and huge residuals.
+anfis_add_test(runtime_one_step_mmo_test SOURCES one_step_mmo_test.cc DEPS anfis_runtime)
 # The FDI decision logic (fdi_logic.h): eqs. (17)-(23), the live-zero check of the u1 loop,
 # persistence, hold-off, latching and NaN safety, for float and double.
 anfis_add_test(runtime_fdi_logic_test SOURCES fdi_logic_test.cc DEPS anfis_runtime)
@@ -35,5 +41,6 @@ anfis_add_freestanding_check(runtime_sugeno_fast_freestanding_check
 anfis_add_freestanding_check(runtime_dedicated_observer_freestanding_check
   freestanding/dedicated_observer_check.cc)
 anfis_add_freestanding_check(runtime_fdi_logic_freestanding_check freestanding/fdi_logic_check.cc)
+anfis_add_freestanding_check(runtime_one_step_freestanding_check freestanding/one_step_check.cc)
 anfis_add_freestanding_check(runtime_fdi_system_freestanding_check
   freestanding/fdi_system_check.cc)

@@ -157,6 +157,62 @@ TEST(DedicatedObserver, MatchesHostFreeRunOnCommittedModels) {
   RecordProperty("worst_double_difference_cm", std::to_string(worst));
 }
 
+// PredictOneStep is the host's one-step form (self fed the measured level): the committed
+// observers, stepped in free run along the log, predict each row from the measured history.
+TEST(DedicatedObserver, OneStepPredictionMatchesTheHostOneStep) {
+  for (const char* log_name : kLogs) {
+    const Log log = ReadRigLog(log_name);
+    const SignalRows signals(log);
+    for (const char* name : kModels) {
+      const CommittedObserver<double> obs(name);
+      const ObserverEvalResult ref = EvaluateObserver(obs.model, log, log_name);
+      ASSERT_FALSE(ref.one_step_failed) << name;
+      const ObserverSignal level = SignalOf(obs.model.output());
+      DedicatedObserver<double, FdiCapacity> observer;
+      ASSERT_TRUE(observer.Bind(&obs.table));
+      double max_diff = 0.0;
+      for (std::size_t k = 0; k < log.rows(); ++k) {
+        double s[kNumObserverSignals];
+        for (std::size_t c = 0; c < kNumObserverSignals; ++c) s[c] = signals.rows[k][c];
+        double y = 0.0;
+        if (k < obs.max_lag) {
+          observer.Push(s, s[static_cast<std::size_t>(level)]);
+          continue;
+        }
+        observer.Step(s, &y);
+        const double free_run = observer.estimate();
+        double p = 0.0;
+        ASSERT_EQ(observer.PredictOneStep(level, &p), ObserverStatus::kOk) << name << " row " << k;
+        EXPECT_EQ(observer.estimate(), free_run);  // the free run is untouched
+        max_diff = std::fmax(max_diff, std::fabs(p - ref.one_step[k]));
+      }
+      EXPECT_LE(max_diff, 1e-12) << name << " on " << log_name;
+    }
+  }
+}
+
+TEST(DedicatedObserver, OneStepPredictionOfAnUnboundObserverSaysSo) {
+  DedicatedObserver<double, FdiCapacity> observer;
+  double p = 1.0;
+  EXPECT_EQ(observer.PredictOneStep(ObserverSignal::kH1, &p), ObserverStatus::kUnbound);
+  EXPECT_EQ(p, 1.0);
+  const CommittedObserver<double> obs("x12");
+  ASSERT_TRUE(observer.Bind(&obs.table));
+  EXPECT_EQ(observer.PredictOneStep(ObserverSignal::kH1, &p), ObserverStatus::kUnbound);
+  double s[kNumObserverSignals] = {20, 18, 16, 40, 10};
+  observer.Push(s, 20);
+  EXPECT_EQ(observer.PredictOneStep(ObserverSignal::kSelf, &p), ObserverStatus::kUnbound);
+  s[static_cast<std::size_t>(ObserverSignal::kH1)] = kNaN;
+  double y = 0.0;
+  observer.Step(s, &y);
+  s[static_cast<std::size_t>(ObserverSignal::kH1)] = 21;
+  observer.Step(s, &y);
+  // h1 enters x12 only through self (lag 1): the NaN reading of the last sample makes the forward
+  // pass fail, and the prediction falls back to the newest reading.
+  EXPECT_EQ(observer.PredictOneStep(ObserverSignal::kH1, &p), ObserverStatus::kHeld);
+  EXPECT_EQ(p, 21.0);
+}
+
 TEST(DedicatedObserver, FloatTablesTrackTheDoubleReference) {
   double worst = 0.0;
   for (const char* log_name : kLogs) {

@@ -814,15 +814,6 @@ TEST(FdiSystemTest, RandomAndHugeInputsGiveFiniteOutputs) {
 }
 
 // ---- The float build (what firmware may instantiate) against the double interpreter.
-template <typename T>
-runtime::StateFeedbackConfig<T> ToScalar(const runtime::StateFeedbackConfig<double>& c) {
-  return {{{T(c.gains.k[0]), T(c.gains.k[1]), T(c.gains.k[2])}, T(c.gains.k_i)},
-          T(c.sample_time_s),
-          T(c.u_min_pct),
-          T(c.u_max_pct),
-          T(c.tracking_time_s)};
-}
-
 struct FloatFdi {
   // Rounded copies of every table array, as generated float code would hold them.
   struct Observer {
@@ -855,39 +846,15 @@ struct FloatFdi {
       tables.observers[s] = &o->table;
       observers.push_back(std::move(o));
     }
-    const FdiParameters<double>& p = d.params;
-    FdiParameters<float>& q = tables.params;
-    for (int i = 0; i < 3; ++i) {
-      for (int m = 0; m < 3; ++m) {
-        q.sensor_alarms.threshold[i][m] = float(p.sensor_alarms.threshold[i][m]);
+    // Every parameter by the field list (fdi_fields.h), so none is forgotten.
+    for (const runtime::FdiParamField& f : runtime::kFdiParamFields) {
+      for (std::size_t i = 0; i < f.dims[0]; ++i) {
+        for (std::size_t j = 0; j < f.dims[1]; ++j) {
+          runtime::SetFdiParamValue(&tables.params, f.id, i, j,
+                                    runtime::FdiParamValue(d.params, f.id, i, j));
+        }
       }
-      q.mmo_observer[i] = p.mmo_observer[i];
-      const runtime::MmoThresholds<double>& g = p.mmo_thresholds[i];
-      q.mmo_thresholds[i] = {float(g.gamma_a), float(g.gamma_b), float(g.gamma_c),
-                             float(g.gamma_u)};
     }
-    q.sensor_alarms.persistence = p.sensor_alarms.persistence;
-    q.sensor_alarms.hold_off = p.sensor_alarms.hold_off;
-    q.actuator = {float(p.actuator.eta_a_threshold), p.actuator.persistence, p.actuator.hold_off};
-    q.mmo_offset_correction = p.mmo_offset_correction;
-    q.mmo_elimination = p.mmo_elimination;
-    q.c_min_move_pct = float(p.c_min_move_pct);
-    q.c_min_control_error_cm = float(p.c_min_control_error_cm);
-    q.mmo_separation_cm = float(p.mmo_separation_cm);
-    q.rearm_samples = p.rearm_samples;
-    q.detection = p.detection;
-    q.onset_fraction = float(p.onset_fraction);
-    q.fu_mode = p.fu_mode;
-    q.exclusive = p.exclusive;
-    q.live_zero_enabled = p.live_zero_enabled;
-    q.live_zero = {float(p.live_zero.live_zero_ma), p.live_zero.persistence};
-    q.confirmation = p.confirmation;
-    q.mmo_rewind_samples = p.mmo_rewind_samples;
-    q.u1_control = ToScalar<float>(p.u1_control);
-    q.u2_control = ToScalar<float>(p.u2_control);
-    q.u2_held_pct = float(p.u2_held_pct);
-    q.reconfigure_on_alarm = p.reconfigure_on_alarm;
-    q.sensor_reconfiguration = p.sensor_reconfiguration;
   }
 };
 

@@ -102,6 +102,7 @@ TEST(FdiLoopTest, TraceColumnsKeepTheirOrder) {
   }
   c.push_back("eta_a");
   c.push_back("detection");
+  c.push_back("one_step_residual_cm");
   c.push_back("f_act");
   for (const char* what : {"_x_", "_f_"}) {
     for (int i = 1; i <= 3; ++i) {
@@ -117,15 +118,31 @@ TEST(FdiLoopTest, TraceColumnsKeepTheirOrder) {
 
 TEST(FdiLoopTest, TraceHasTheDocumentedColumns) {
   const std::vector<std::string>& c = FdiTraceColumns();
-  // 13 rig and plant columns, 6 estimates, 9 decision functions, eta_a, detection, f_act,
-  // 12 MMO estimates, 12 MMO error functions, 7 flags and counters.
-  EXPECT_EQ(c.size(), 13u + 6 + 9 + 3 + 12 + 12 + 7);
+  // 13 rig and plant columns, 6 estimates, 9 decision functions, eta_a, detection, the one-step
+  // residual, f_act, 12 MMO estimates, 12 MMO error functions, 7 flags and counters.
+  EXPECT_EQ(c.size(), 13u + 6 + 9 + 4 + 12 + 12 + 7);
   const std::vector<std::string> rig(c.begin(), c.begin() + 6);
   EXPECT_EQ(rig, RigLogColumns());
-  for (const char* name :
-       {"r_h3_cm", "h3_true_cm", "u1_cmd_pct", "u1_loop_ma", "x12_cm", "x32_cm", "eta_11", "eta_33",
-        "eta_a", "detection", "f_act", "mmo1_x_A", "mmo3_x_U", "mmo2_f_C", "candidate", "alarm",
-        "reconfigured", "cv1_fault", "spill_cm3"}) {
+  for (const char* name : {"r_h3_cm",
+                           "h3_true_cm",
+                           "u1_cmd_pct",
+                           "u1_loop_ma",
+                           "x12_cm",
+                           "x32_cm",
+                           "eta_11",
+                           "eta_33",
+                           "eta_a",
+                           "detection",
+                           "one_step_residual_cm",
+                           "f_act",
+                           "mmo1_x_A",
+                           "mmo3_x_U",
+                           "mmo2_f_C",
+                           "candidate",
+                           "alarm",
+                           "reconfigured",
+                           "cv1_fault",
+                           "spill_cm3"}) {
     EXPECT_EQ(std::count(c.begin(), c.end(), name), 1) << name;
   }
 
@@ -687,6 +704,55 @@ TEST(FdiCalibrationTest, DeterministicFollowsItsRuleAndReproducesTheCommittedFil
   // `anfis calibrate` wrote the committed file: it is the fixed point of its own settings.
   EXPECT_EQ(text, ReadFile("models/fdi.json"))
       << "models/fdi.json is stale: run anfis calibrate --fdi models/fdi.json";
+}
+
+// The one-step forms (docs/fdi.md, "Detection and identification at the noise limit"): the
+// calibration fits the one-step noise (the 0.05 cm sensor noise of two readings, sqrt(2) x 0.05,
+// plus a small model drift), sets the detection threshold from the stated false-alarm
+// probability alone, and the calibrated FDI detects and identifies each paper fault, sooner than
+// the committed default.
+TEST(FdiCalibrationTest, OneStepFormsFollowTheStatedRateAndIdentifyEachFault) {
+  FdiConfig start = TheFdi().config;
+  start.params.detection = runtime::DetectionFunction::kOneStep;
+  start.params.actuator.persistence = 1;
+  start.params.one_step.window_samples = 30;
+  start.params.mmo_form = runtime::MmoForm::kOneStep;
+  start.calibration["settings"]["mmo_window_s"] = 5.0;
+  const FdiCalibrationSettings settings = FdiCalibrationSettings::FromConfig(start);
+  const FdiCalibrationSummary cal = CalibrateFdi(start, settings, TheFdi().factory);
+  const runtime::FdiParameters<double>& p = cal.config.params;
+  EXPECT_GT(p.one_step.noise_cm, 0.06);
+  EXPECT_LT(p.one_step.noise_cm, 0.08);
+  EXPECT_GT(p.one_step.drift_cm, 0.0);
+  EXPECT_LT(p.one_step.drift_cm, 0.01);
+  // 2 (1 - Phi(z)) = 1e-7.
+  EXPECT_NEAR(std::erfc(p.actuator.eta_a_threshold / std::sqrt(2.0)),
+              settings.detection_false_alarm_probability, 1e-12);
+  EXPECT_NEAR(p.actuator.eta_a_threshold, 5.327, 0.001);
+  EXPECT_EQ(cal.config.calibration["measured"]["one_step_rms_cm"].size(),
+            p.one_step.window_samples);
+
+  const HostFactory one_step(&TheFdi().set, cal.config);
+  const ActuatorFault expected[] = {ActuatorFault::kStuckAtMinimum, ActuatorFault::kStuckAtMaximum,
+                                    ActuatorFault::kStuckAtLastPosition,
+                                    ActuatorFault::kControllerFailure};
+  for (std::size_t r = 0; r < std::size(kFaultScenarios); ++r) {
+    SCOPED_TRACE(kFaultScenarios[r]);
+    const plant::Scenario s = plant::LoadScenario(kFaultScenarios[r]);
+    const FdiRunSummary fast = RunFdiScenario(s, one_step.Make(true).get());
+    const FdiRunSummary paper = RunFdiScenario(s, TheFdi().factory.Make(true).get());
+    EXPECT_EQ(fast.alarm, expected[r]);
+    EXPECT_EQ(fast.false_alarms, 0);
+    ASSERT_GT(fast.alarm_s, 0);
+    if (expected[r] == ActuatorFault::kControllerFailure) {
+      // Both detect the lost loop by its current; the alarm within the spec's bound (8 s).
+      EXPECT_EQ(fast.detection_s, paper.detection_s);
+      EXPECT_LE(fast.alarm_s - fast.fault_at_s, 8.0);
+    } else {
+      EXPECT_LT(fast.detection_s, paper.detection_s);
+      EXPECT_LT(fast.alarm_s, paper.alarm_s);
+    }
+  }
 }
 
 }  // namespace

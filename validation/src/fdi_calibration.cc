@@ -65,6 +65,77 @@ runtime::StateFeedbackConfig<double> Loop(const runtime::StateFeedbackGains<doub
   return c;
 }
 
+// z with 2 (1 - Phi(z)) = p, i.e. erfc(z / sqrt(2)) = p, by bisection (p in (0, 1)).
+double TwoSidedGaussianQuantile(double p) {
+  double lo = 0, hi = 40;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (std::erfc(mid / std::sqrt(2.0)) > p) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+// The one-step noise model fitted to fault-free residual traces: every window deviation D_n
+// (the runtime's own detector, unit scale) after skip_s, mean square per n, then least squares
+// of ms(n) = noise^2 + n^2 drift^2 (drift^2 >= 0).
+struct OneStepNoise {
+  double noise_cm = 0, drift_cm = 0;
+  std::vector<double> rms_cm;  // per n = 1 ... W
+};
+OneStepNoise FitOneStepNoise(const std::vector<const Log*>& traces,
+                             const runtime::OneStepDetectorConfig<double>& like, double skip_s) {
+  runtime::OneStepDetectorConfig<double> unit = like;
+  unit.noise_cm = 1;
+  unit.drift_cm = 0;
+  const std::uint32_t w = unit.window_samples;
+  std::vector<double> sum(w, 0.0);
+  std::vector<double> count(w, 0.0);
+  for (const Log* trace : traces) {
+    const auto& t = Column(*trace, "t_s");
+    const auto& r = Column(*trace, "one_step_residual_cm");
+    runtime::OneStepDetector<double> d;
+    d.Configure(unit);
+    for (size_t k = 0; k < t.size(); ++k) {
+      d.Step(r[k]);
+      if (t[k] < skip_s || k < static_cast<size_t>(unit.bias_samples + w)) continue;
+      for (std::uint32_t n = 1; n <= w; ++n) {
+        sum[n - 1] += d.deviation(n) * d.deviation(n);
+        count[n - 1] += 1;
+      }
+    }
+  }
+  OneStepNoise out;
+  // Normal equations of ms(n) = a + b n^2.
+  double s1 = 0, sx = 0, sxx = 0, sy = 0, sxy = 0;
+  for (std::uint32_t n = 1; n <= w; ++n) {
+    if (!(count[n - 1] > 0))
+      throw Error("calibration", "the fault-free runs are too short for the one-step windows");
+    const double ms = sum[n - 1] / count[n - 1];
+    out.rms_cm.push_back(std::sqrt(ms));
+    const double x = double(n) * double(n);
+    s1 += 1;
+    sx += x;
+    sxx += x * x;
+    sy += ms;
+    sxy += x * ms;
+  }
+  double b = w > 1 ? (s1 * sxy - sx * sy) / (s1 * sxx - sx * sx) : 0.0;
+  if (!(b > 0)) b = 0;
+  double a = (sy - b * sx) / s1;
+  if (!(a > 0)) {  // a fit through the noise floor: keep the one-sample window's mean square
+    b = 0;
+    a = sum[0] / count[0];
+  }
+  if (!(a > 0)) throw Error("calibration", "the one-step residual is 0 in every fault-free run");
+  out.noise_cm = std::sqrt(a);
+  out.drift_cm = std::sqrt(b);
+  return out;
+}
+
 Log Run(const plant::Scenario& s, const FdiConfig& config, const CalibrationFdiFactory& factory,
         FdiRunSummary* summary) {
   auto fdi = factory.Make(config);
@@ -82,7 +153,8 @@ FdiCalibrationSettings FdiCalibrationSettings::FromConfig(const FdiConfig& confi
   const JsonCursor c = root["settings"];
   c.RequireObject();
   c.RejectUnknownKeys({"fault_free", "perturbed", "faults", "design_set_point_cm",
-                       "detection_margin", "sensor_margin", "mmo_margin", "mmo_window_s"});
+                       "detection_margin", "sensor_margin", "mmo_margin", "mmo_window_s",
+                       "detection_false_alarm_probability"});
   FdiCalibrationSettings s;
   const JsonCursor ff = c["fault_free"];
   if (ff.Size() == 0) ff.Fail("needs at least one fault-free scenario");
@@ -114,6 +186,13 @@ FdiCalibrationSettings FdiCalibrationSettings::FromConfig(const FdiConfig& confi
     if (!(m >= 1)) c.Fail("margins must be >= 1");
   }
   if (!(s.mmo_window_s > 0)) c["mmo_window_s"].Fail("must be > 0");
+  if (c.Has("detection_false_alarm_probability")) {
+    const JsonCursor a = c["detection_false_alarm_probability"];
+    s.detection_false_alarm_probability = a.Number();
+    if (!(s.detection_false_alarm_probability > 0 && s.detection_false_alarm_probability < 1)) {
+      a.Fail("must be in (0, 1)");
+    }
+  }
   return s;
 }
 
@@ -130,6 +209,7 @@ nlohmann::json FdiCalibrationSettings::ToJson() const {
   j["sensor_margin"] = sensor_margin;
   j["mmo_margin"] = mmo_margin;
   j["mmo_window_s"] = mmo_window_s;
+  j["detection_false_alarm_probability"] = detection_false_alarm_probability;
   return j;
 }
 
@@ -182,9 +262,11 @@ FdiCalibrationSummary CalibrateFdi(const FdiConfig& start, const FdiCalibrationS
   std::vector<const plant::Scenario*> all_quiet;
   for (const plant::Scenario& sc : s.fault_free) all_quiet.push_back(&sc);
   for (const plant::Scenario& sc : s.perturbed) all_quiet.push_back(&sc);
+  std::vector<Log> quiet_traces(all_quiet.size());
   for (size_t r = 0; r < all_quiet.size(); ++r) {
     FdiRunSummary sum;
-    const Log trace = Run(*all_quiet[r], quiet, factory, &sum);
+    quiet_traces[r] = Run(*all_quiet[r], quiet, factory, &sum);
+    const Log& trace = quiet_traces[r];
     const auto& t = Column(trace, "t_s");
     const auto& d = Column(trace, "detection");
     // F_ACT may rise in a perturbed run (the MMOs reject it); a sensor alarm may not.
@@ -200,9 +282,45 @@ FdiCalibrationSummary CalibrateFdi(const FdiConfig& start, const FdiCalibrationS
       }
     }
   }
+  // The one-step noise model from the fault-free runs; with the one-step detection, the largest
+  // z they give under it (the runtime's detector on their residuals) and the threshold z_a.
+  // The residual is computed only by a one-step form, so the fault-free runs are repeated with
+  // the one-step detection (every alarm still off) unless it is the configured one.
+  std::vector<Log> residual_traces;
+  std::vector<const Log*> fault_free_traces;
+  if (p.detection == runtime::DetectionFunction::kOneStep) {
+    for (size_t r = 0; r < s.fault_free.size(); ++r) fault_free_traces.push_back(&quiet_traces[r]);
+  } else {
+    FdiConfig one_step_quiet = quiet;
+    one_step_quiet.params.detection = runtime::DetectionFunction::kOneStep;
+    for (const plant::Scenario& sc : s.fault_free) {
+      FdiRunSummary sum;
+      residual_traces.push_back(Run(sc, one_step_quiet, factory, &sum));
+    }
+    for (const Log& t : residual_traces) fault_free_traces.push_back(&t);
+  }
+  const OneStepNoise noise = FitOneStepNoise(fault_free_traces, p.one_step, skip_s);
+  p.one_step.noise_cm = noise.noise_cm;
+  p.one_step.drift_cm = noise.drift_cm;
+  const bool one_step = p.detection == runtime::DetectionFunction::kOneStep;
+  if (one_step) {
+    max_detection = 0;
+    for (const Log* trace : fault_free_traces) {
+      const auto& t = Column(*trace, "t_s");
+      const auto& r = Column(*trace, "one_step_residual_cm");
+      runtime::OneStepDetector<double> d;
+      d.Configure(p.one_step);
+      for (size_t k = 0; k < t.size(); ++k) {
+        const double z = d.Step(r[k]);
+        if (t[k] >= skip_s) max_detection = std::max(max_detection, z);
+      }
+    }
+  }
   if (!(max_detection > 0))
     throw Error("calibration", "the detection function is 0 in every fault-free run");
-  p.actuator.eta_a_threshold = s.detection_margin * max_detection;
+  p.actuator.eta_a_threshold = one_step
+                                   ? TwoSidedGaussianQuantile(s.detection_false_alarm_probability)
+                                   : s.detection_margin * max_detection;
   nlohmann::json eta = nlohmann::json::array();
   for (int i = 0; i < 3; ++i) {
     for (int m = 0; m < 3; ++m) {
@@ -212,6 +330,7 @@ FdiCalibrationSummary CalibrateFdi(const FdiConfig& start, const FdiCalibrationS
     eta.push_back({max_eta[i][0], max_eta[i][1], max_eta[i][2]});
   }
   measured["fault_free_max_detection"] = max_detection;
+  measured["one_step_rms_cm"] = noise.rms_cm;
   measured["fault_free_max_sensor_eta"] = eta;
 
   // 3. MMO errors after F_ACT: the matching model in the fault runs, U in the fault-free runs.
@@ -295,12 +414,11 @@ FdiCalibrationSummary CalibrateFdi(const FdiConfig& start, const FdiCalibrationS
   nlohmann::json cal = nlohmann::json::object();
   cal["settings"] = s.ToJson();
   cal["measured"] = measured;
-  // The rule names the header calibration had when models/fdi.json was written (it is now
-  // validation/fdi_calibration.h): the committed file is this function's fixed point, byte for
-  // byte, so the text changes with the next recalibration of the default FDI, not before.
   cal["rule"] =
-      "anfis calibrate (plant/fdi_calibration.h): gains by pole placement at the design set "
-      "point; detection threshold = detection_margin x fault-free maximum; sensor thresholds = "
+      "anfis calibrate (validation/fdi_calibration.h): gains by pole placement at the design set "
+      "point; one-step noise and drift fitted to the fault-free window deviations; detection "
+      "threshold = the Gaussian quantile of detection_false_alarm_probability (one-step "
+      "detection) or detection_margin x fault-free maximum; sensor thresholds = "
       "sensor_margin^2 x fault-free maxima; Gamma = mmo_margin x the largest error of the "
       "matching model within mmo_window_s of F_ACT";
   config.calibration = cal;

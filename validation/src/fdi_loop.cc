@@ -47,6 +47,7 @@ const TraceEntry kTrace[] = {
     {nullptr, nullptr, FdiOut::kSensorEta},
     {nullptr, nullptr, FdiOut::kEtaA},
     {nullptr, nullptr, FdiOut::kDetectionValue},
+    {nullptr, nullptr, FdiOut::kOneStepResidual},
     {nullptr, nullptr, FdiOut::kFAct},
     {nullptr, nullptr, FdiOut::kMmoEstimate},
     {nullptr, nullptr, FdiOut::kMmoF},

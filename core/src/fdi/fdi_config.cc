@@ -108,7 +108,8 @@ bool Locate(const JsonCursor& root, const FdiParamField& f, std::size_t i, std::
       continue;
     }
     RejectUnknownKeys(c, prefix);
-    if (n + 1 == t.size() && f.optional() && !c.Has(t[n])) {
+    // An optional field may be missing, and so may an object that holds only optional fields.
+    if (f.optional() && !c.Has(t[n])) {
       *at = c;
       return false;
     }
@@ -134,8 +135,12 @@ double ReadElement(const JsonCursor& root, const FdiParamField& f, std::size_t i
       return c.Bool() ? 1.0 : 0.0;
     case FdiFieldKind::kChoice: {
       const runtime::FdiChoices& choices = *runtime::FdiParamChoices(f.id);
-      const std::string name = c.Choice({choices.names[0], choices.names[1]});
-      return name == choices.names[0] ? 0.0 : 1.0;
+      std::vector<std::string> names(choices.names, choices.names + choices.count);
+      const std::string name = c.Choice(names);
+      for (std::size_t k = 0; k < choices.count; ++k) {
+        if (name == choices.names[k]) return static_cast<double>(k);
+      }
+      return 0.0;
     }
     case FdiFieldKind::kSlot: {
       const std::string name = c.String();

@@ -227,9 +227,13 @@ std::string JsonCursor::String() const {
 }
 
 std::string JsonCursor::Choice(std::initializer_list<const char*> choices) const {
+  return Choice(std::vector<std::string>(choices.begin(), choices.end()));
+}
+
+std::string JsonCursor::Choice(const std::vector<std::string>& choices) const {
   const std::string v = String();
   std::string list;
-  for (const char* c : choices) {
+  for (const std::string& c : choices) {
     if (v == c) return v;
     list += (list.empty() ? "" : ", ") + std::string("\"") + c + "\"";
   }

@@ -203,6 +203,61 @@ class DedicatedObserver {
     return status;
   }
 
+  // The one-step (series-parallel) prediction of the newest sample: F on the same regressors as
+  // the last Step, except that every self regressor reads the measured signal `measured_self` (the
+  // level this observer estimates, e.g. kH1 for x12) at its lag instead of the estimate, so the
+  // prediction starts from the measurement every sample and carries no free-run drift (the
+  // residual source of runtime/one_step_detector.h). The estimate and the history are untouched.
+  // On a failed forward pass *y is the newest measured value of `measured_self` and the status
+  // kHeld; outside the band it is clamped (kSaturated); unbound or before any sample: kUnbound.
+  ObserverStatus PredictOneStep(ObserverSignal measured_self, T* y) const {
+    if (table_ == nullptr || samples_ == 0) return ObserverStatus::kUnbound;
+    const T* history[kHistory];
+    for (std::size_t lag = 0; lag < kHistory; ++lag) {
+      history[lag] = signals_[head_ >= lag ? head_ - lag : head_ + kHistory - lag];
+    }
+    return PredictFrom(history, measured_self, T(0), 0, y);
+  }
+
+  // The same prediction on a history the caller keeps: history[lag] points at the
+  // kNumObserverSignals signals of sample k - lag, lag = 0 ... kMaxLag (the FDI's ring of past
+  // samples). The u1 regressors with lag 1 ... u1_override_lags read u1_override instead (a
+  // multiple-model hypothesis since a change u1_override_lags samples back: 0 = none).
+  ObserverStatus PredictFrom(const T* const (&history)[kHistory], ObserverSignal measured_self,
+                             T u1_override, std::size_t u1_override_lags, T* y) const {
+    const auto m = static_cast<std::size_t>(measured_self);
+    if (table_ == nullptr || m >= kNumObserverSignals) return ObserverStatus::kUnbound;
+    const SugenoView<T>& model = table_->model;
+    T x[Capacity::kMaxInputs];
+    for (std::size_t i = 0; i < model.num_inputs; ++i) {
+      const ObserverRegressorRef& ref = table_->regressors[i];
+      if (ref.signal == ObserverSignal::kU1 && ref.lag >= 1 && ref.lag <= u1_override_lags) {
+        x[i] = u1_override;
+        continue;
+      }
+      const std::size_t c =
+          ref.signal == ObserverSignal::kSelf ? m : static_cast<std::size_t>(ref.signal);
+      x[i] = history[ref.lag][c];  // lag <= kMaxLag (Bind)
+    }
+    T workspace[ObserverWorkspaceSize<T, Capacity>()];
+    const T newest = history[0][m];
+    T out = newest;
+    const SugenoStatus forward =
+        table_->reciprocals.inv_widths != nullptr
+            ? SugenoEvaluateFast(model, table_->reciprocals, x, workspace, &out)
+            : SugenoEvaluate(model, x, workspace, &out);
+    if (forward != SugenoStatus::kOk || !IsFinite(out)) {
+      *y = IsFinite(newest) ? Clamp(newest) : estimate_;
+      return ObserverStatus::kHeld;
+    }
+    if (out < table_->band_min || out > table_->band_max) {
+      *y = Clamp(out);
+      return ObserverStatus::kSaturated;
+    }
+    *y = out;
+    return ObserverStatus::kOk;
+  }
+
   // Replaces a measured signal of the newest sample: the FDI (fdi_system.h) completes sample k-1
   // with the inputs the valves actually received once they are known. While only one sample
   // exists it stands for the whole history, so every slot takes the value. Ignored while unbound,

@@ -37,6 +37,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "anfis/runtime/one_step_detector.h"
+#include "anfis/runtime/one_step_mmo.h"
 #include "anfis/runtime/scalar_math.h"
 
 namespace anfis::runtime {
@@ -60,29 +62,46 @@ constexpr const char* kFdiObserverSlotNames[6] = {"x12", "x13", "x21", "x23", "x
 constexpr const char* kFdiMmoModelLetters[4] = {"A", "B", "C", "U"};
 
 // The names of an enum parameter in the file and in C++ (index = the enumerator's value).
+constexpr std::size_t kFdiMaxChoices = 3;
 struct FdiChoices {
-  const char* type;            // "::anfis::runtime::DetectionFunction"
-  const char* names[2];        // in models/fdi.json
-  const char* enumerators[2];  // in C++
+  const char* type;                         // "::anfis::runtime::DetectionFunction"
+  std::size_t count;                        // names in use, 2 ... kFdiMaxChoices
+  const char* names[kFdiMaxChoices];        // in models/fdi.json
+  const char* enumerators[kFdiMaxChoices];  // in C++
 };
 constexpr FdiChoices kFdiDetectionChoices = {"::anfis::runtime::DetectionFunction",
-                                             {"paper", "tank1_residual"},
-                                             {"kPaper", "kTank1Residual"}};
-constexpr FdiChoices kFdiFuModeChoices = {
-    "::anfis::runtime::FuMode", {"paper", "residual"}, {"kPaper", "kResidual"}};
+                                             3,
+                                             {"paper", "tank1_residual", "one_step"},
+                                             {"kPaper", "kTank1Residual", "kOneStep"}};
+constexpr FdiChoices kFdiMmoFormChoices = {"::anfis::runtime::MmoForm",
+                                           2,
+                                           {"free_run", "one_step", nullptr},
+                                           {"kFreeRun", "kOneStep", nullptr}};
+constexpr FdiChoices kFdiFuModeChoices = {"::anfis::runtime::FuMode",
+                                          2,
+                                          {"paper", "residual", nullptr},
+                                          {"kPaper", "kResidual", nullptr}};
 
 // clang-format off
 #define ANFIS_FDI_PARAMETER_FIELDS(X) \
   X(kSensorThreshold, "/sensor_alarms/thresholds/#/#", sensor_alarms.threshold[i][j], 3, 3, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, "Sensor decision functions, eqs. (17)-(18).") \
   X(kSensorPersistence, "/sensor_alarms/persistence_samples", sensor_alarms.persistence, 1, 1, kCount, 1, kFdiMaxCount, 0, 0, kNone, nullptr) \
   X(kSensorHoldOff, "/sensor_alarms/hold_off_samples", sensor_alarms.hold_off, 1, 1, kCount, 0, kFdiMaxHoldOff, 0, 0, kNone, nullptr) \
-  X(kDetection, "/actuator_detection/function", detection, 1, 1, kChoice, 0, 1, kFdiOptional, 0, kNone, "Actuator fault detection, eq. (19).") \
+  X(kDetection, "/actuator_detection/function", detection, 1, 1, kChoice, 0, 2, kFdiOptional, 0, kNone, "Actuator fault detection, eq. (19).") \
   X(kEtaAThreshold, "/actuator_detection/eta_a_threshold", actuator.eta_a_threshold, 1, 1, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, nullptr) \
   X(kActuatorPersistence, "/actuator_detection/persistence_samples", actuator.persistence, 1, 1, kCount, 1, kFdiMaxCount, 0, 0, kNone, nullptr) \
   X(kActuatorHoldOff, "/actuator_detection/hold_off_samples", actuator.hold_off, 1, 1, kCount, 0, kFdiMaxHoldOff, 0, 0, kNone, nullptr) \
   X(kRearm, "/actuator_detection/rearm_samples", rearm_samples, 1, 1, kCount, 0, kFdiMaxCount, kFdiOptional, 0, kNone, nullptr) \
   X(kOnsetFraction, "/actuator_detection/onset_fraction", onset_fraction, 1, 1, kReal, 0, 1, kFdiOptional, 0.1, kNone, nullptr) \
+  X(kOneStepWindow, "/actuator_detection/one_step/window_samples", one_step.window_samples, 1, 1, kCount, 1, kOneStepMaxWindow, kFdiOptional, 20, kNone, nullptr) \
+  X(kOneStepBias, "/actuator_detection/one_step/bias_samples", one_step.bias_samples, 1, 1, kCount, 1, kOneStepMaxBias, kFdiOptional, 60, kNone, nullptr) \
+  X(kOneStepNoise, "/actuator_detection/one_step/noise_cm", one_step.noise_cm, 1, 1, kReal, 0, kFdiInf, kFdiLoOpen | kFdiOptional, 0.07, kNone, nullptr) \
+  X(kOneStepDrift, "/actuator_detection/one_step/drift_cm", one_step.drift_cm, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 0, kNone, nullptr) \
   X(kMmoObserver, "/mmo/observers/#", mmo_observer[i], 3, 1, kSlot, 0, 5, 0, 0, kNone, "Multiple-model observers, eqs. (20)-(22).") \
+  X(kMmoForm, "/mmo/form", mmo_form, 1, 1, kChoice, 0, 1, kFdiOptional, 0, kNone, nullptr) \
+  X(kMmoSeparationLlr, "/mmo/one_step/separation_llr", one_step_mmo.separation_llr, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 16.1, kNone, nullptr) \
+  X(kMmoDisturbanceLlr, "/mmo/one_step/disturbance_llr", one_step_mmo.disturbance_llr, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 0, kNone, nullptr) \
+  X(kMmoHorizon, "/mmo/one_step/horizon_samples", one_step_mmo.horizon_samples, 1, 1, kCount, 1, kOneStepMmoMaxHorizon, kFdiOptional, 120, kNone, nullptr) \
   X(kGammaA, "/mmo/thresholds_cm/#/a", mmo_thresholds[i].gamma_a, 3, 1, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, nullptr) \
   X(kGammaB, "/mmo/thresholds_cm/#/b", mmo_thresholds[i].gamma_b, 3, 1, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, nullptr) \
   X(kGammaC, "/mmo/thresholds_cm/#/c", mmo_thresholds[i].gamma_c, 3, 1, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, nullptr) \
@@ -125,6 +144,7 @@ constexpr FdiChoices kFdiFuModeChoices = {
   X(kFailedSensor, failed_sensor, 1, 1, kIndex, "failed_sensor", "confirmed sensor alarm: sensor 0..2, or -1", "failed_sensor") \
   X(kEtaA, eta_a, 1, 1, kReal, "eta_a", "eq. (19), cm^6", "eta_a") \
   X(kDetectionValue, detection, 1, 1, kReal, "detection", "what F_ACT compares with its threshold", "detection") \
+  X(kOneStepResidual, one_step_residual_cm, 1, 1, kReal, "one_step_residual_cm", "h1 - its one-step prediction by x12 and x13, cm", "one_step_residual_cm") \
   X(kFAct, f_act, 1, 1, kFlag, "f_act", "actuator fault detected (F_ACT)", "f_act") \
   X(kMmoActive, mmo_active, 1, 1, kFlag, "mmo_active", "the multiple-model observers run", nullptr) \
   X(kMmoEstimate, mmo_estimate[i][j], 3, 4, kReal, "mmo_estimate_cm", "[MMO][A, B, C, U], eq. (20)", "mmo#_x_%") \
@@ -186,6 +206,7 @@ constexpr const FdiParamField& FdiParamFieldOf(FdiParam id) {
 // The choices of an enum parameter (kind kChoice), or nullptr.
 constexpr const FdiChoices* FdiParamChoices(FdiParam id) {
   return id == FdiParam::kDetection ? &kFdiDetectionChoices
+         : id == FdiParam::kMmoForm ? &kFdiMmoFormChoices
          : id == FdiParam::kFuMode  ? &kFdiFuModeChoices
                                     : nullptr;
 }

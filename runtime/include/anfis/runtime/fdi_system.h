@@ -62,6 +62,8 @@
 #include "anfis/runtime/dedicated_observer.h"
 #include "anfis/runtime/fdi_fields.h"
 #include "anfis/runtime/fdi_logic.h"
+#include "anfis/runtime/one_step_detector.h"
+#include "anfis/runtime/one_step_mmo.h"
 #include "anfis/runtime/scalar_math.h"
 #include "anfis/runtime/state_feedback.h"
 
@@ -86,6 +88,13 @@ constexpr int ObserverSlotSensor(std::size_t slot) {
 enum class DetectionFunction : std::uint8_t {
   kPaper = 0,          // eq. (19): eta_A = eta_21 eta_22 eta_23 (cm^6)
   kTank1Residual = 1,  // eta_11 = f_21 f_31 of eq. (18): both estimates of h1 against h1 (cm^2)
+  kOneStep = 2,        // z of one_step_detector.h on the one-step residual of x12 and x13 (-)
+};
+
+// How the MMO copies predict (eq. (20)).
+enum class MmoForm : std::uint8_t {
+  kFreeRun = 0,  // the paper's: copies of the observer in free run, replayed from the onset
+  kOneStep = 1,  // one-step predictions under each hypothesis, tested as paths (one_step_mmo.h)
 };
 
 // Everything of the FDI configuration (models/fdi.json) but the observers.
@@ -94,13 +103,16 @@ struct FdiParameters {
   SensorAlarmConfig<T> sensor_alarms;  // eqs. (17)-(18) thresholds, persistence, hold-off
   ActuatorDetectorConfig<T> actuator;  // eq. (19)
   std::uint8_t mmo_observer[3];        // observer slots of the three MMOs (distinct)
+  MmoForm mmo_form;                    // free-run copies (the paper) or one-step hypotheses
+  OneStepMmoConfig<T> one_step_mmo;    // the one-step form's tests (one_step_mmo.h)
   bool mmo_offset_correction;          // error functions relative to the replay start
   bool mmo_elimination;                // a model once above its threshold is out until re-arm
   T c_min_move_pct;                    // C needs |u1 - frozen u1| >= this (detectability), %
   T c_min_control_error_cm;            // C needs |r(onset) - h3| >= this: loop not in control
   T mmo_separation_cm;                 // S: the others are out when S worse than X; 0 = off, cm
   std::uint32_t rearm_samples;         // re-arm after this long without alarm; 0 = never
-  DetectionFunction detection;         // eq. (19) or the tank-1 residual
+  DetectionFunction detection;         // eq. (19), the tank-1 residual or the one-step change
+  OneStepDetectorConfig<T> one_step;   // the one-step detector (DetectionFunction::kOneStep)
   T onset_fraction;                    // MMO replay starts where detection was < this x threshold
   MmoThresholds<T> mmo_thresholds[3];  // eq. (22), cm, per MMO
   FuMode fu_mode;                      // eq. (20)'s f_U: the paper's or the residual
@@ -293,7 +305,8 @@ struct FdiOutput {
   SensorDecision<T> sensor[3];  // eqs. (17)-(18) per state
   int failed_sensor;            // confirmed sensor alarm, 0..2, or -1
   T eta_a;                      // eq. (19)
-  T detection;                  // what F_ACT compares: eta_A or eta_11 (DetectionFunction)
+  T detection;                  // what F_ACT compares: eta_A, eta_11 or z (DetectionFunction)
+  T one_step_residual_cm;       // r = h1 - the one-step prediction of h1 (one_step_detector.h)
   bool f_act;
   bool mmo_active;                   // the MMO copies run (F_ACT has been set)
   T mmo_estimate[3][kMmoNumModels];  // x_A, x_B, x_C, x_U per MMO (0 while inactive)
@@ -386,6 +399,7 @@ class FdiSystem {
     }
     params_ = tables.params;
     actuator_ = ActuatorDetector<T>(params_.actuator);
+    one_step_.Configure(params_.one_step);
     sensor_alarms_ = SensorAlarms<T>(params_.sensor_alarms);
     live_zero_ = LiveZeroMonitor<T>(params_.live_zero);
     confirmation_ = FaultConfirmation<T>(params_.confirmation);
@@ -445,11 +459,17 @@ class FdiSystem {
     out.failed_sensor = sensor_alarms_.failed_sensor();
     bool eq19 = false;
     T detection;
-    if (params_.detection == DetectionFunction::kTank1Residual) {
+    // The one-step residual and its detector, when a one-step form uses them (0 otherwise).
+    T z = T(0);
+    if (params_.detection == DetectionFunction::kOneStep || params_.mmo_form == MmoForm::kOneStep) {
+      out.one_step_residual_cm = OneStepResidual(in.h_cm[0]);
+      z = one_step_.Step(out.one_step_residual_cm);
+    }
+    if (params_.detection != DetectionFunction::kPaper) {
       using fdi_internal::SaturatingProduct;
       out.eta_a = SaturatingProduct(SaturatingProduct(out.sensor[0].eta[1], out.sensor[1].eta[1]),
                                     out.sensor[2].eta[1]);  // eq. (19), reported
-      detection = out.sensor[0].eta[0];
+      detection = params_.detection == DetectionFunction::kOneStep ? z : out.sensor[0].eta[0];
       eq19 = actuator_.StepValue(detection);
     } else {
       eq19 = actuator_.Step(out.sensor, &out.eta_a);  // eq. (19)
@@ -475,13 +495,28 @@ class FdiSystem {
     }
 
     // Multiple-model observers, eqs. (20)-(22), from the first sample with F_ACT on.
+    const bool one_step_mmo = params_.mmo_form == MmoForm::kOneStep;
     if (out.f_act && !mmo_active_) {
-      StartMmo(sample, in.h_cm, out.loop_lost);
+      if (one_step_mmo) {
+        StartOneStepMmo(out.loop_lost);
+      } else {
+        StartMmo(sample, in.h_cm, out.loop_lost);
+      }
     } else if (mmo_active_) {
-      StepMmo(sample);
+      if (one_step_mmo) {
+        StepOneStepMmo();
+      } else {
+        StepMmo(sample);
+      }
     }
     out.mmo_active = mmo_active_;
-    if (mmo_active_) {
+    if (mmo_active_ && one_step_mmo) {
+      for (int i = 0; i < 3; ++i) {
+        for (int m = 0; m < kMmoNumModels; ++m) out.mmo_estimate[i][m] = os_prediction_[i][m];
+        out.mmo[i] = os_mmo_[i].Decide(params_.mmo_thresholds[i], params_.one_step_mmo);
+        ApplyCConditions(i, u1_seen, in.h_cm[2], &out.mmo[i]);
+      }
+    } else if (mmo_active_) {
       for (int i = 0; i < 3; ++i) {
         for (int m = 0; m < kMmoNumModels; ++m) {
           out.mmo_estimate[i][m] = mmo_[i][m].estimate();
@@ -500,15 +535,7 @@ class FdiSystem {
           }
         }
         if (params_.mmo_separation_cm > T(0)) ApplySeparation(i, &out.mmo[i]);
-        // A valve stuck where the loop holds it is indistinguishable from a disturbance the loop
-        // compensates until the command has left the frozen value (docs/fdi.md).
-        const T move = u1_seen - frozen_u1_[i];
-        const T control_error = onset_ref_cm_ - in.h_cm[2];
-        if (!(move >= params_.c_min_move_pct || -move >= params_.c_min_move_pct) ||
-            !(control_error >= params_.c_min_control_error_cm ||
-              -control_error >= params_.c_min_control_error_cm)) {
-          out.mmo[i].identified[kMmoModelC] = false;
-        }
+        ApplyCConditions(i, u1_seen, in.h_cm[2], &out.mmo[i]);
       }
     }
     out.alarm = confirmation_.Step(out.mmo, mmo_active_ && out.f_act, out.loop_lost);  // eq. (23)
@@ -594,6 +621,117 @@ class FdiSystem {
     }
   }
 
+  // r = h1 - the mean of x12's and x13's one-step predictions of h1 (the two observers of tank 1's
+  // level; their free-run estimates are not used); 0 when a prediction fails.
+  T OneStepResidual(T h1_cm) const {
+    T p12 = T(0);
+    T p13 = T(0);
+    const ObserverStatus s12 = observers_[kX12].PredictOneStep(ObserverSignal::kH1, &p12);
+    const ObserverStatus s13 = observers_[kX13].PredictOneStep(ObserverSignal::kH1, &p13);
+    const bool ok = (s12 == ObserverStatus::kOk || s12 == ObserverStatus::kSaturated) &&
+                    (s13 == ObserverStatus::kOk || s13 == ObserverStatus::kSaturated);
+    const T r = ok && IsFinite(h1_cm) ? h1_cm - T(0.5) * (p12 + p13) : T(0);
+    return IsFinite(r) ? r : T(0);
+  }
+
+  // A valve stuck where the loop holds it is indistinguishable from a disturbance the loop
+  // compensates until the command has left the frozen value (docs/fdi.md).
+  void ApplyCConditions(int i, T u1_seen, T h3_cm, MmoDecision<T>* d) const {
+    const T move = u1_seen - frozen_u1_[i];
+    const T control_error = onset_ref_cm_ - h3_cm;
+    if (!(move >= params_.c_min_move_pct || -move >= params_.c_min_move_pct) ||
+        !(control_error >= params_.c_min_control_error_cm ||
+          -control_error >= params_.c_min_control_error_cm)) {
+      d->identified[kMmoModelC] = false;
+      d->eta[kMmoModelC] = false;
+    }
+  }
+
+  // ---- The one-step form of the MMOs (one_step_mmo.h).
+  static constexpr std::size_t kHistory = Observer::kHistory;
+
+  // Pointers to the signals of ring sample `back` and the kMaxLag samples before it (the oldest
+  // stored one repeated where the ring does not reach: the steady-state start).
+  void HistoryAt(std::size_t back, const T* (&h)[kHistory]) const {
+    for (std::size_t lag = 0; lag < kHistory; ++lag) {
+      std::size_t b = back + lag;
+      if (b + 1 > ring_count_) b = ring_count_ - 1;
+      h[lag] = RingAt(b);
+    }
+  }
+
+  // MMO i's one-step prediction of ring sample `back` under model m, the change `since` samples
+  // before it (0: no u1 regressor is replaced). A failed prediction gives the reading.
+  T OneStepPrediction(int i, int m, std::size_t back, std::size_t since) const {
+    const T* h[kHistory];
+    HistoryAt(back, h);
+    const std::uint8_t slot = params_.mmo_observer[i];
+    const auto state = static_cast<ObserverSignal>(ObserverSlotState(slot));
+    T y = T(0);
+    observers_[slot].PredictFrom(h, state, MmoInput(i, m, T(0)),
+                                 m == kMmoModelU ? std::size_t{0} : since, &y);
+    return y;
+  }
+
+  // At F_ACT: the change time (the one-step detector's knee, or where the loop was last alive),
+  // then per MMO the bias and the anchor over the samples before it and the path since (at most
+  // rewind + kMaxLag samples of the ring). Cost: at most MaxRewind + 4 x kOneStepMaxWindow
+  // predictions per MMO.
+  void StartOneStepMmo(bool loop_lost_at_start) {
+    mmo_active_ = true;
+    f_act_samples_ = 0;
+    // The loop was last alive `since_loop_ok_` samples back: the change is there.
+    std::uint32_t change = loop_lost_at_start ? since_loop_ok_
+                           : one_step_.EstimateChangeSamples() > 0
+                               ? one_step_.EstimateChangeSamples()
+                               : 1u;
+    const std::size_t newest_back = ring_count_ > 0 ? ring_count_ - 1 : 0;
+    if (change > newest_back) change = static_cast<std::uint32_t>(newest_back);
+    os_since_ = change;
+    onset_ref_cm_ = ring_ref_[(ring_head_ + kRing - change) % kRing];
+    const T variance = T(0.5) * params_.one_step.noise_cm * params_.one_step.noise_cm;
+    for (int i = 0; i < 3; ++i) {
+      const int state = ObserverSlotState(params_.mmo_observer[i]);
+      // The valve position at the change: the u1 of the interval before it.
+      const std::size_t before = change + 1 < ring_count_ ? change + 1 : change;
+      frozen_u1_[i] = RingAt(before)[static_cast<std::size_t>(ObserverSignal::kU1)];
+      // Bias and anchor in one pass over the residuals e_j of the actual-input prediction of
+      // samples tau - j, j = 0 ... n - 1: b = S_n / n with S_j = sum_{l < j} e_l, and the path
+      // before tau E(tau - j) = -(S_j - j b), whose mean is the anchor c (E(tau) = 0).
+      T sum = T(0);
+      T sum_of_partials = T(0);
+      std::size_t n = 0;
+      for (std::size_t back = change;
+           back + kHistory <= ring_count_ && n < params_.one_step.bias_samples; ++back, ++n) {
+        sum_of_partials += sum;
+        sum += RingAt(back)[state] - OneStepPrediction(i, kMmoModelU, back, 0);
+      }
+      const T count = static_cast<T>(n);
+      const T bias = n > 0 ? sum / count : T(0);
+      const T anchor =
+          n > 0 ? -(sum_of_partials - bias * count * (count - T(1)) / T(2)) / count : T(0);
+      os_mmo_[i].Start(anchor, bias, variance);
+      for (std::size_t back = change; back-- > 0;) AddOneStepSample(i, back, change - back);
+    }
+  }
+
+  void StepOneStepMmo() {
+    if (os_since_ < kSampleCountLimit) ++os_since_;
+    for (int i = 0; i < 3; ++i) AddOneStepSample(i, 0, os_since_);
+  }
+
+  // Ring sample `back`, `since` samples after the change, into MMO i's paths.
+  void AddOneStepSample(int i, std::size_t back, std::size_t since) {
+    const int state = ObserverSlotState(params_.mmo_observer[i]);
+    const T h = RingAt(back)[state];
+    T residual[kMmoNumModels];
+    for (int m = 0; m < kMmoNumModels; ++m) {
+      os_prediction_[i][m] = OneStepPrediction(i, m, back, since);
+      residual[m] = h - os_prediction_[i][m];
+    }
+    os_mmo_[i].Add(residual, params_.one_step_mmo.horizon_samples);
+  }
+
   // u1 of MMO model m: A 0 %, B 100 %, C frozen, U the actual signal.
   T MmoInput(int i, int m, T u1_actual) const {
     switch (m) {
@@ -667,7 +805,13 @@ class FdiSystem {
       }
       // Replay from the estimated onset: back to the last quiet sample (of the loop current when
       // the loop is lost, of the detection function otherwise), at most W and at most k samples.
-      const std::uint32_t onset = (loop_lost_at_start ? since_loop_ok_ : since_low_) + 1u;
+      // The one-step detector estimates the change time itself: its window starts after the
+      // sample n* back, which is where the copies start.
+      const std::uint32_t onset =
+          loop_lost_at_start ? since_loop_ok_ + 1u
+          : params_.detection == DetectionFunction::kOneStep
+              ? (one_step_.EstimateChangeSamples() > 0 ? one_step_.EstimateChangeSamples() : 1u)
+              : since_low_ + 1u;
       std::size_t back0 = samples_ <= w ? samples_ : w;
       if (onset < back0) back0 = onset;
       // Bring a copy of the twin (at k - W) forward with the actual inputs to k - back0.
@@ -721,6 +865,9 @@ class FdiSystem {
   T frozen_u1_[3] = {T(0), T(0), T(0)};
   T mmo_offset_[3] = {T(0), T(0), T(0)};      // x - x_hat at the replay start, cm
   bool mmo_rejected_[3][kMmoNumModels] = {};  // the model's error exceeded its threshold
+  OneStepMmo<T> os_mmo_[3];                   // the one-step form's paths
+  T os_prediction_[3][kMmoNumModels] = {};    // their newest predictions, cm
+  std::uint32_t os_since_ = 0;                // samples since the change (one-step form)
   std::uint32_t f_act_samples_ = 0;           // samples with F_ACT on and no alarm, saturating
   std::uint32_t since_low_ = 0;               // samples since the detection function was quiet
   std::uint32_t since_loop_ok_ = 0;           // samples since the u1 loop current was alive
@@ -730,6 +877,7 @@ class FdiSystem {
   std::size_t ring_head_ = 0;
   std::size_t ring_count_ = 0;
   ActuatorDetector<T> actuator_{};
+  OneStepDetector<T> one_step_{};
   SensorAlarms<T> sensor_alarms_{};
   LiveZeroMonitor<T> live_zero_{};
   FaultConfirmation<T> confirmation_{};

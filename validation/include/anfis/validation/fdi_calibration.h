@@ -8,11 +8,16 @@
 // The rule, in order:
 //  1. Gains: DesignStateFeedback for u1 at the steady state of design_set_point_cm with u2 held,
 //     and for u2 at the operating point of the same set point with u1 = 0 (eq. (24)).
-//  2. Detection and sensor thresholds, with every alarm disabled: the detection function's
-//     threshold is detection_margin x its largest value after the hold-off in the fault-free runs
-//     (early detection: a disturbance may set F_ACT, the MMOs reject it); each sensor decision
-//     function's (eq. (18), a product of two errors) is sensor_margin^2 x its largest in the
-//     fault-free and the perturbed runs (no confirmation stands behind a sensor alarm).
+//  2. Detection and sensor thresholds, with every alarm disabled. The one-step residual's noise
+//     model (one_step_detector.h: s_n^2 = noise^2 + n^2 drift^2) is fitted by least squares to the
+//     mean square of each window deviation D_n in the fault-free runs, whatever the detection
+//     function. The one-step detection's threshold is z_a with 2 (1 - Phi(z_a)) =
+//     detection_false_alarm_probability (a stated rate, not a margin); any other detection
+//     function's threshold is detection_margin x its largest value after the hold-off in the
+//     fault-free runs (early detection: a disturbance may set F_ACT, the MMOs reject it); each
+//     sensor decision function's (eq. (18), a product of two errors) is sensor_margin^2 x its
+//     largest in the fault-free and the perturbed runs (no confirmation stands behind a sensor
+//     alarm).
 //  3. MMO thresholds (eq. (22)): the fault runs with that detection; over mmo_window_s after F_ACT,
 //     the largest error of the model that matches the fault (A for stuck at minimum and for the
 //     controller failure, where CV1 closes, B for stuck at maximum, C for stuck at last
@@ -51,6 +56,9 @@ struct FdiCalibrationSettings {
   double sensor_margin = 1.5;
   double mmo_margin = 1.5;
   double mmo_window_s = 30;
+  // The one-step detection (runtime/one_step_detector.h): its threshold z_a is the two-sided
+  // Gaussian quantile of this false-alarm probability per sample and window length.
+  double detection_false_alarm_probability = 1e-7;
 
   // From config.calibration["settings"]; errors name the config's source and the JSON path.
   static FdiCalibrationSettings FromConfig(const FdiConfig& config);

@@ -51,6 +51,7 @@ class JsonCursor {
   std::string String() const;
   // A string that must be one of `choices`.
   std::string Choice(std::initializer_list<const char*> choices) const;
+  std::string Choice(const std::vector<std::string>& choices) const;
   std::vector<double> NumberArray(size_t expected_size) const;  // 0 = any size
 
   // Conveniences for optional members with defaults.

@@ -1,0 +1,132 @@
+// Multiple-model identification on one-step residuals: the MMOs of eqs. (20)-(22) with one-step
+// (series-parallel) predictions instead of free-run copies (a departure selected by
+// "mmo": {"form": "one_step"}; docs/fdi.md, "Identification at the noise limit").
+//
+// After a change detected at sample tau (the one-step detector's change time), MMO i's observer
+// predicts its state's level one step ahead under each hypothesis X of eq. (20): A (u1 = 0 %), B
+// (u1 = 100 %), C (u1 frozen at its value at tau) and U (the actual u1), the u1 regressors that
+// reach past tau reading the hypothesis (fdi_system.h). Each hypothesis leaves the residual
+// e_X[k] = h[k] - h^_X[k|k-1], whose path since tau is the level's deviation from the path the
+// hypothesis predicts, step by step from the measurement (so with no free-run drift):
+//
+// | quantity | formula | member |
+// | --- | --- | --- |
+// | path (cm) | E_X(m) = sum_{j=1}^{m} (e_X[tau + j] - b), m = 1 ... M | - |
+// | anchor c, bias b | c: the mean path level over the samples before tau; b: the mean residual
+// there (cm/sample) | Start | | error (cm^2) | SSE_X = sum_m (E_X(m) - c)^2 | - | | error function
+// (cm) | f_X = sqrt(SSE_X / m), reported as eq. (20)'s f_X | MmoDecision::f | | free step G (cm^2)
+// | SSE_G = min_d sum_m (E_U(m) - c - d m)^2: any constant flow change (a drain or inflow) | - | |
+// log-likelihood ratio | L(Y : X) = (SSE_Y - SSE_X) / (2 sigma^2), sigma^2 the variance of a
+// reading | - |
+//
+// Eq. (22): b_X = 1 when f_X > Gamma_X (X does not explain the level). Eq. (21) becomes a test
+// between the hypotheses: X in {A, B, C} is identified when b_X = 0, L(Y : X) >= separation_llr
+// for every other Y in {A, B, C, U}, and L(G : X) >= disturbance_llr. A stuck valve and a
+// disturbance of the same size in tank 1 give the same levels until the loop moves u1 (under the
+// fault the valve does not follow; under the disturbance it does), so disturbance_llr trades
+// identification delay for false alarms in such coincidences: 0 identifies as soon as the valve
+// hypotheses are told apart, > 0 waits for the loop's reaction to tell X from a free step. Every
+// threshold is in units the noise defines (anfis calibrate: separation_llr = ln(1 / p) for the
+// stated false-alarm probability p), Gamma as in eq. (22) from the calibration's fault runs.
+//
+// Memory: a few scalars per hypothesis; no heap, exceptions or I/O. The path uses at most
+// horizon_samples samples after tau, and each E_X is clamped to +-kOneStepMmoPathLimitCm, so every
+// sum is finite; a non-finite residual is skipped. Instantiated for float and double.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "anfis/runtime/fdi_decision.h"
+#include "anfis/runtime/scalar_math.h"
+
+namespace anfis::runtime {
+
+constexpr std::uint32_t kOneStepMmoMaxHorizon = 600;  // samples
+constexpr double kOneStepMmoPathLimitCm = 1000.0;
+
+template <typename T>
+struct OneStepMmoConfig {
+  T separation_llr;               // L(Y : X) every other hypothesis needs, >= 0
+  T disturbance_llr;              // L(G : X) the free step needs, >= 0 (0 = no such test)
+  std::uint32_t horizon_samples;  // M, 1 ... kOneStepMmoMaxHorizon
+};
+
+template <typename T>
+class OneStepMmo {
+ public:
+  // A new path after a change: anchor c (cm), bias b (cm/sample), reading variance sigma^2 (cm^2,
+  // > 0; a non-positive or non-finite one gives decisions that identify nothing).
+  void Start(T anchor_cm, T bias_cm, T variance_cm2) {
+    anchor_ = IsFinite(anchor_cm) ? anchor_cm : T(0);
+    bias_ = IsFinite(bias_cm) ? bias_cm : T(0);
+    variance_ = variance_cm2;
+    samples_ = 0;
+    for (int x = 0; x < kMmoNumModels; ++x) {
+      path_[x] = T(0);
+      sse_[x] = T(0);
+    }
+    sum_m_u_ = T(0);
+    sum_mm_ = T(0);
+  }
+
+  // One sample's residuals e_X = h - h^_X (cm), X = A, B, C, U; ignored beyond the horizon.
+  void Add(const T (&residual_cm)[kMmoNumModels], std::uint32_t horizon_samples) {
+    if (samples_ >= horizon_samples || samples_ >= kOneStepMmoMaxHorizon) return;
+    for (int x = 0; x < kMmoNumModels; ++x) {
+      if (!IsFinite(residual_cm[x])) return;
+    }
+    ++samples_;
+    const T m = static_cast<T>(samples_);
+    const T limit = static_cast<T>(kOneStepMmoPathLimitCm);
+    for (int x = 0; x < kMmoNumModels; ++x) {
+      T p = path_[x] + (residual_cm[x] - bias_);
+      p = p > limit ? limit : (p < -limit ? -limit : p);
+      path_[x] = p;
+      const T d = p - anchor_;
+      sse_[x] += d * d;
+    }
+    sum_m_u_ += m * (path_[kMmoModelU] - anchor_);
+    sum_mm_ += m * m;
+  }
+
+  std::uint32_t samples() const { return samples_; }
+  // E_X(m) - c of the newest sample (cm).
+  T deviation(int model) const { return path_[model] - anchor_; }
+
+  MmoDecision<T> Decide(const MmoThresholds<T>& gamma, const OneStepMmoConfig<T>& c) const {
+    MmoDecision<T> d{};
+    const T g[kMmoNumModels] = {gamma.gamma_a, gamma.gamma_b, gamma.gamma_c, gamma.gamma_u};
+    d.valid = samples_ > 0 && IsFinite(variance_) && variance_ > T(0) &&
+              IsFinite(c.separation_llr) && IsFinite(c.disturbance_llr);
+    for (int x = 0; x < kMmoNumModels; ++x) {
+      d.f[x] = samples_ > 0 ? std::sqrt(sse_[x] / static_cast<T>(samples_)) : T(0);
+      d.b[x] = !(d.f[x] <= g[x]);
+    }
+    if (!d.valid) return d;
+    const T two_var = T(2) * variance_;
+    const T sse_g = sum_mm_ > T(0) ? sse_[kMmoModelU] - sum_m_u_ * sum_m_u_ / sum_mm_ : T(0);
+    for (int x = kMmoModelA; x <= kMmoModelC; ++x) {
+      bool out = !d.b[x];
+      for (int y = 0; y < kMmoNumModels && out; ++y) {
+        if (y != x) out = (sse_[y] - sse_[x]) / two_var >= c.separation_llr;
+      }
+      if (out && c.disturbance_llr > T(0)) out = (sse_g - sse_[x]) / two_var >= c.disturbance_llr;
+      d.identified[x] = out;
+      d.eta[x] = out;
+    }
+    return d;
+  }
+
+ private:
+  T anchor_ = T(0);
+  T bias_ = T(0);
+  T variance_ = T(0);
+  std::uint32_t samples_ = 0;
+  T path_[kMmoNumModels] = {};
+  T sse_[kMmoNumModels] = {};
+  T sum_m_u_ = T(0);  // sum m (E_U(m) - c)
+  T sum_mm_ = T(0);   // sum m^2
+};
+
+}  // namespace anfis::runtime

@@ -1,0 +1,121 @@
+// The one-step multiple-model identification (runtime/one_step_mmo.h): paths, errors and the
+// tests between the hypotheses by hand, the free-step (disturbance) test, the horizon, and
+// non-finite and huge residuals, for float and double.
+#include "anfis/runtime/one_step_mmo.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace anfis::runtime {
+namespace {
+
+template <typename T>
+class OneStepMmoTest : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(OneStepMmoTest, Scalars);
+
+template <typename T>
+MmoThresholds<T> Gamma(T g) {
+  return {g, g, g, g};
+}
+
+TYPED_TEST(OneStepMmoTest, PathsAndErrorsByHand) {
+  using T = TypeParam;
+  OneStepMmo<T> m;
+  m.Start(T(0.5), T(0.1), T(0.0025));
+  // Residuals of A, B, C, U; minus the bias 0.1 they add 0, 1, 2, 3 cm per sample.
+  const T r[kMmoNumModels] = {T(0.1), T(1.1), T(2.1), T(3.1)};
+  m.Add(r, 10);
+  m.Add(r, 10);
+  EXPECT_EQ(m.samples(), 2u);
+  // Paths: A 0, 0; B 1, 2; C 2, 4; U 3, 6; errors about the anchor 0.5.
+  EXPECT_NEAR(m.deviation(kMmoModelA), -0.5, 1e-6);
+  EXPECT_NEAR(m.deviation(kMmoModelU), 5.5, 1e-5);
+  const OneStepMmoConfig<T> c{T(16), T(0), 10};
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), c);
+  ASSERT_TRUE(d.valid);
+  EXPECT_NEAR(d.f[kMmoModelA], 0.5, 1e-6);                             // sqrt((0.25 + 0.25) / 2)
+  EXPECT_NEAR(d.f[kMmoModelB], std::sqrt((0.25 + 2.25) / 2.0), 1e-5);  // 0.5, 1.5
+  EXPECT_FALSE(d.b[kMmoModelA]);
+  EXPECT_TRUE(d.b[kMmoModelB]);
+  // A explains and every other path is far worse: A alone is identified.
+  EXPECT_TRUE(d.identified[kMmoModelA]);
+  EXPECT_FALSE(d.identified[kMmoModelB]);
+  EXPECT_FALSE(d.identified[kMmoModelC]);
+  EXPECT_FALSE(d.identified[kMmoModelU]);
+}
+
+TYPED_TEST(OneStepMmoTest, CloseHypothesesStayUndecided) {
+  using T = TypeParam;
+  OneStepMmo<T> m;
+  m.Start(T(0), T(0), T(0.0025));
+  // A matches; C is 0.02 cm per sample off: after three samples (0.02, 0.04, 0.06) the
+  // log-likelihood ratio is 0.0056 / 0.005 = 1.12, far below 16.
+  for (int k = 0; k < 3; ++k) {
+    const T r[kMmoNumModels] = {T(0), T(5), T(0.02), T(5)};
+    m.Add(r, 100);
+  }
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(0), 100});
+  EXPECT_FALSE(d.identified[kMmoModelA]);
+  EXPECT_FALSE(d.identified[kMmoModelC]);
+  // With a separation of 1 the evidence suffices.
+  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(1), T(0), 100}).identified[kMmoModelA]);
+}
+
+TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) {
+  using T = TypeParam;
+  // U's residual is a constant 0.1 cm per sample (a free step fits it exactly); A's is 0: A
+  // explains the path, but no better than the free step.
+  OneStepMmo<T> m;
+  m.Start(T(0), T(0), T(0.0025));
+  for (int k = 0; k < 10; ++k) {
+    const T r[kMmoNumModels] = {T(0), T(3), T(2), T(0.1)};
+    m.Add(r, 100);
+  }
+  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(0), 100}).identified[kMmoModelA]);
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), 100}).identified[kMmoModelA]);
+}
+
+TYPED_TEST(OneStepMmoTest, TheHorizonEndsThePath) {
+  using T = TypeParam;
+  OneStepMmo<T> m;
+  m.Start(T(0), T(0), T(0.0025));
+  const T r[kMmoNumModels] = {T(0), T(1), T(1), T(1)};
+  for (int k = 0; k < 10; ++k) m.Add(r, 4);
+  EXPECT_EQ(m.samples(), 4u);
+  EXPECT_NEAR(m.deviation(kMmoModelB), 4.0, 1e-6);
+}
+
+TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
+  using T = TypeParam;
+  const T nan = std::numeric_limits<T>::quiet_NaN();
+  const T huge = std::numeric_limits<T>::max();
+  OneStepMmo<T> m;
+  m.Start(nan, huge, T(0.0025));
+  const T skipped[kMmoNumModels] = {nan, T(0), T(0), T(0)};
+  m.Add(skipped, 100);
+  EXPECT_EQ(m.samples(), 0u);
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(16), T(0), 100}).valid);  // no sample yet
+  for (int k = 0; k < 600; ++k) {
+    const T r[kMmoNumModels] = {huge, -huge, huge / T(3), T(1e30)};
+    m.Add(r, kOneStepMmoMaxHorizon);
+  }
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(16), 600});
+  ASSERT_TRUE(d.valid);
+  for (int x = 0; x < kMmoNumModels; ++x) {
+    EXPECT_TRUE(std::isfinite(static_cast<double>(d.f[x]))) << x;
+  }
+  EXPECT_FALSE(d.b[kMmoModelA]);  // huge - the huge bias: a path of 0
+  EXPECT_TRUE(d.b[kMmoModelB]);   // clamped at the path limit
+  OneStepMmo<T> bad_variance;
+  bad_variance.Start(T(0), T(0), T(0));
+  bad_variance.Add(skipped, 10);
+  const T ok[kMmoNumModels] = {T(0), T(1), T(1), T(1)};
+  bad_variance.Add(ok, 10);
+  EXPECT_FALSE(bad_variance.Decide(Gamma<T>(T(1)), {T(16), T(0), 10}).valid);
+}
+
+}  // namespace
+}  // namespace anfis::runtime
