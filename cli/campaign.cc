@@ -39,6 +39,8 @@ namespace {
 
 struct CampaignArgs {
   std::string spec;
+  std::string fdi;     // overrides the spec's "fdi"
+  std::string models;  // overrides the spec's "models"
   std::string results;
   std::string report;
   std::string html;
@@ -54,6 +56,22 @@ struct CampaignArgs {
   bool quiet = false;
   std::vector<std::string> merge_inputs;
 };
+
+// The spec with --fdi and --models in place of its own paths (checked when they are loaded).
+validation::CampaignSpec LoadSpec(const CampaignArgs& a) {
+  validation::CampaignSpec spec = validation::LoadCampaignSpec(a.spec);
+  if (!a.fdi.empty()) spec.fdi_path = a.fdi;
+  if (!a.models.empty()) spec.models_dir = a.models;
+  return spec;
+}
+
+// The command line the results and the report name: the spec and any override.
+std::string SpecArgument(const CampaignArgs& a) {
+  std::string s = a.spec;
+  if (!a.fdi.empty()) s += " --fdi " + a.fdi;
+  if (!a.models.empty()) s += " --models " + a.models;
+  return s;
+}
 
 int Jobs(int requested) {
   if (requested > 0) return requested;
@@ -209,7 +227,7 @@ void Worst(const validation::CampaignSpec& spec, const CampaignArgs& a) {
                                        : FormatShortest(w.start_figure) + " s",
               std::to_string(w.evaluations), file});
   }
-  const std::string md = "# Worst cases of `anfis campaign --spec " + a.spec +
+  const std::string md = "# Worst cases of `anfis campaign --spec " + SpecArgument(a) +
                          "` (FDI: " + fdi.code + ")\n\n" +
                          t.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact);
   std::printf("%s", md.c_str());
@@ -218,7 +236,7 @@ void Worst(const validation::CampaignSpec& spec, const CampaignArgs& a) {
 }
 
 void Run(const CampaignArgs& a) {
-  const validation::CampaignSpec spec = validation::LoadCampaignSpec(a.spec);
+  const validation::CampaignSpec spec = LoadSpec(a);
   if (a.emit_scenario >= 0) return EmitScenario(spec, a);
   if (a.worst) return Worst(spec, a);
   int shard = 0, shards = 1;
@@ -238,7 +256,7 @@ void Run(const CampaignArgs& a) {
   if (!a.html.empty() && !GnuplotAvailable()) throw Error("--html", "gnuplot is not installed");
   const CampaignFdi fdi = MakeFdi(spec, a.generated, a.quiet);
   validation::CampaignResults results;
-  results.header = Header(spec, a.spec, fdi.code, shard, shards);
+  results.header = Header(spec, SpecArgument(a), fdi.code, shard, shards);
 
   validation::CampaignRunOptions o;
   o.shard = shard;
@@ -272,7 +290,7 @@ void Run(const CampaignArgs& a) {
 }
 
 void Merge(const CampaignArgs& a) {
-  const validation::CampaignSpec spec = validation::LoadCampaignSpec(a.spec);
+  const validation::CampaignSpec spec = LoadSpec(a);
   for (const auto& [path, option] : {std::pair{a.results, "-o"},
                                      {a.report, "--report"},
                                      {a.html, "--html"},
@@ -302,6 +320,9 @@ void RegisterCampaign(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "campaign", "FDI evaluation campaign: Monte Carlo over faults and operating conditions");
   cmd->add_option("--spec", a->spec, "campaign spec (JSON, anfis.campaign/1)");
+  cmd->add_option("--fdi", a->fdi, "FDI configuration (overrides the spec's \"fdi\")");
+  cmd->add_option("--models", a->models,
+                  "observer models folder (overrides the spec's \"models\")");
   cmd->add_option("-o,--output", a->results,
                   "results (JSON lines), or the scenario file of --emit-scenario");
   AddReportOptions(cmd, a.get());

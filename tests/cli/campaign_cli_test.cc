@@ -92,6 +92,28 @@ TEST_F(CampaignCliTest, TheGeneratedDoubleCodeGivesTheInterpretersResults) {
   EXPECT_EQ(f.exit_code, 0) << f.err;
 }
 
+// --fdi runs another configuration under the same spec (here a one-step variant, docs/fdi.md):
+// the results say so, and its generated double code still gives the interpreter's records.
+TEST_F(CampaignCliTest, AnotherFdiConfigurationRunsAndItsGeneratedCodeAgrees) {
+  const std::string spec =
+      std::string("campaign --spec ") + kTiny + " -q -j 2 --fdi models/fdi-variants/one-step.json";
+  const CliOutcome host = Anfis(spec + " -o " + Path("host.jsonl"));
+  ASSERT_EQ(host.exit_code, 0) << host.err;
+  const std::string text = ReadFile(Path("host.jsonl"));
+  EXPECT_NE(text.find("--fdi models/fdi-variants/one-step.json"), std::string::npos);
+  ASSERT_EQ(
+      Anfis(std::string("campaign --spec ") + kTiny + " -q -j 2 -o " + Path("d.jsonl")).exit_code,
+      0);
+  EXPECT_NE(Records(text), Records(ReadFile(Path("d.jsonl"))));  // another FDI, other records
+  const CliOutcome gen = Anfis(spec + " --generated double -o " + Path("gen.jsonl"));
+  ASSERT_EQ(gen.exit_code, 0) << gen.err;
+  EXPECT_EQ(Records(ReadFile(Path("gen.jsonl"))), Records(text));
+  const CliOutcome missing = Anfis(std::string("campaign --spec ") + kTiny + " --fdi " +
+                                   Path("none.json") + " -o " + Path("x.jsonl"));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("none.json"), std::string::npos) << missing.err;
+}
+
 TEST_F(CampaignCliTest, TheWorstCaseSearchWritesScenariosDeterministically) {
   const std::string run = std::string("campaign --spec ") + kTiny +
                           " -q -j 2 --worst --worst-evaluations 6 --worst-starts 1 --worst-dir ";

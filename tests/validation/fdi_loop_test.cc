@@ -706,6 +706,23 @@ TEST(FdiCalibrationTest, DeterministicFollowsItsRuleAndReproducesTheCommittedFil
       << "models/fdi.json is stale: run anfis calibrate --fdi models/fdi.json";
 }
 
+// The committed variants of the FDI (models/fdi-variants/, measured in docs/fdi.md) are what
+// `anfis calibrate` writes from their own settings, like models/fdi.json.
+TEST(FdiCalibrationTest, TheCommittedVariantsAreFixedPointsOfTheCalibration) {
+  std::size_t seen = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator("models/fdi-variants")) {
+    if (e.path().extension() != ".json") continue;
+    ++seen;
+    SCOPED_TRACE(e.path().string());
+    const FdiConfig start = LoadFdiConfig(e.path().string());
+    const FdiCalibrationSummary cal =
+        CalibrateFdi(start, FdiCalibrationSettings::FromConfig(start), TheFdi().factory);
+    EXPECT_EQ(DumpJson(FdiConfigJson(cal.config)), ReadFile(e.path().string()))
+        << "stale: run anfis calibrate --fdi " << e.path().string();
+  }
+  EXPECT_EQ(seen, 3u);
+}
+
 // The one-step forms (docs/fdi.md, "Detection and identification at the noise limit"): the
 // calibration fits the one-step noise (the 0.05 cm sensor noise of two readings, sqrt(2) x 0.05,
 // plus a small model drift), sets the detection threshold from the stated false-alarm

@@ -154,6 +154,15 @@ class DedicatedObserver {
     return table_ != nullptr;
   }
   bool bound() const { return table_ != nullptr; }
+  // The largest lag of the bound table's regressors (0 while unbound).
+  std::size_t max_lag() const {
+    std::size_t m = 0;
+    if (table_ == nullptr) return m;
+    for (std::size_t i = 0; i < table_->model.num_inputs; ++i) {
+      if (table_->regressors[i].lag > m) m = table_->regressors[i].lag;
+    }
+    return m;
+  }
 
   // Appends one sample without evaluating; `estimate` (cm) is taken as the observer's output at it
   // (start-up from a sensor reading). It is clamped to the band; a non-finite one keeps the last

@@ -504,7 +504,18 @@ class FdiSystem {
       }
     } else if (mmo_active_) {
       if (one_step_mmo) {
-        StepOneStepMmo();
+        // A new change while the paths run (the detector quiet for a whole window since they
+        // started, then above its threshold again): the paths restart from it, so a fault that
+        // follows a disturbance is tested from its own onset.
+        const bool above = z > params_.actuator.eta_a_threshold;
+        if (above && os_quiet_samples_ >= params_.one_step.window_samples &&
+            params_.detection == DetectionFunction::kOneStep) {
+          StartOneStepMmo(false);
+        } else {
+          StepOneStepMmo();
+        }
+        os_quiet_samples_ =
+            above ? 0u : os_quiet_samples_ + (os_quiet_samples_ < kSampleCountLimit ? 1u : 0u);
       } else {
         StepMmo(sample);
       }
@@ -680,13 +691,18 @@ class FdiSystem {
   void StartOneStepMmo(bool loop_lost_at_start) {
     mmo_active_ = true;
     f_act_samples_ = 0;
+    os_quiet_samples_ = 0;
     // The loop was last alive `since_loop_ok_` samples back: the change is there.
     std::uint32_t change = loop_lost_at_start ? since_loop_ok_
                            : one_step_.EstimateChangeSamples() > 0
                                ? one_step_.EstimateChangeSamples()
                                : 1u;
+    // Within the configured rewind (not the ring's capacity, so that every build of the same
+    // configuration decides alike) and the samples stored.
     const std::size_t newest_back = ring_count_ > 0 ? ring_count_ - 1 : 0;
-    if (change > newest_back) change = static_cast<std::uint32_t>(newest_back);
+    const std::size_t reach =
+        params_.mmo_rewind_samples < newest_back ? params_.mmo_rewind_samples : newest_back;
+    if (change > reach) change = static_cast<std::uint32_t>(reach);
     os_since_ = change;
     onset_ref_cm_ = ring_ref_[(ring_head_ + kRing - change) % kRing];
     const T variance = T(0.5) * params_.one_step.noise_cm * params_.one_step.noise_cm;
@@ -701,8 +717,9 @@ class FdiSystem {
       T sum = T(0);
       T sum_of_partials = T(0);
       std::size_t n = 0;
-      for (std::size_t back = change;
-           back + kHistory <= ring_count_ && n < params_.one_step.bias_samples; ++back, ++n) {
+      const std::size_t lag = observers_[params_.mmo_observer[i]].max_lag();
+      for (std::size_t back = change; back + lag <= reach && n < params_.one_step.bias_samples;
+           ++back, ++n) {
         sum_of_partials += sum;
         sum += RingAt(back)[state] - OneStepPrediction(i, kMmoModelU, back, 0);
       }
@@ -868,6 +885,7 @@ class FdiSystem {
   OneStepMmo<T> os_mmo_[3];                   // the one-step form's paths
   T os_prediction_[3][kMmoNumModels] = {};    // their newest predictions, cm
   std::uint32_t os_since_ = 0;                // samples since the change (one-step form)
+  std::uint32_t os_quiet_samples_ = 0;        // samples the detector has been below threshold
   std::uint32_t f_act_samples_ = 0;           // samples with F_ACT on and no alarm, saturating
   std::uint32_t since_low_ = 0;               // samples since the detection function was quiet
   std::uint32_t since_loop_ok_ = 0;           // samples since the u1 loop current was alive
