@@ -44,6 +44,15 @@
 // every other model explains it worse by S, not only once the others have crossed their
 // thresholds, which are sized for the worst error of a matching model and are reached late.
 //
+// The one-step forms (docs/fdi.md, "At the noise limit"), each a setting beside the paper's:
+// DetectionFunction::kOneStep sets F_ACT from the one-step change detector on h1
+// (one_step_detector.h: x12 and x13 fed the measured h1), whose change time is also where the
+// MMOs start; MmoForm::kOneStep replaces the free-run copies by one-step predictions of each MMO's
+// observer under A, B, C and U since that change, tested as paths (one_step_mmo.h; at F_ACT at
+// most bias_samples + 4 x W predictions per MMO, bounded by the rewind), restarted when the
+// detector rises again after a quiet window. Neither runs (and the residual output is 0) unless
+// selected.
+//
 // Reconfiguration, eq. (24): when an actuator alarm is confirmed (and reconfiguration is enabled),
 // u1 stops (0 %), the interlock isolates CV1, and h3 passes to the u2 state feedback with integral
 // action, started bumpless from the u2 command in force. A confirmed sensor alarm makes the
