@@ -76,16 +76,24 @@ struct Host {
   anfis::runtime::FdiTables<double> tables{};
 };
 
+Host* LoadHost(const char* fdi_path) {
+  auto* host = new Host;
+  host->config = anfis::LoadFdiConfig(fdi_path);
+  host->set = std::make_unique<anfis::FdiObserverSet>(
+      anfis::FdiObserverSet::Load("models/observers", host->config.sample_time_s,
+                                  host->config.band_min_cm, host->config.band_max_cm));
+  host->tables = host->set->Tables(host->config);
+  return host;
+}
+
+// The one-step forms (docs/fdi.md, "At the noise limit"), timed on the same recording.
+Host& TheOneStepHost() {
+  static Host* h = LoadHost("models/fdi-variants/one-step.json");
+  return *h;
+}
+
 Host& TheHost() {
-  static Host* h = [] {
-    auto* host = new Host;
-    host->config = anfis::LoadFdiConfig("models/fdi.json");
-    host->set = std::make_unique<anfis::FdiObserverSet>(
-        anfis::FdiObserverSet::Load("models/observers", host->config.sample_time_s,
-                                    host->config.band_min_cm, host->config.band_max_cm));
-    host->tables = host->set->Tables(host->config);
-    return host;
-  }();
+  static Host* h = LoadHost("models/fdi.json");
   return *h;
 }
 
@@ -155,6 +163,14 @@ void BM_Interpreter(benchmark::State& state) {
   TimeSteps(state, fdi.get(), TheHost().tables);
 }
 BENCHMARK(BM_Interpreter);
+
+// The interpreter with the one-step detection and MMOs, fed the same samples as BM_Interpreter
+// (from the first sample at which the default FDI's MMOs run).
+void BM_InterpreterOneStep(benchmark::State& state) {
+  auto fdi = std::make_unique<anfis::HostFdiSystem>();
+  TimeSteps(state, fdi.get(), TheOneStepHost().tables);
+}
+BENCHMARK(BM_InterpreterOneStep);
 
 // The ideal loop: per observer evaluation, for each rule r: s_r = sum_i ((z_i - c_ri) /
 // sigma_ri)^2, w_r = exp(-s_r / 2), f_r = sum_i p_ri z_i + q_r; y = sum w f / sum w. The regressors
