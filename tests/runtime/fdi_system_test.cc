@@ -763,28 +763,45 @@ bool AllFinite(const FdiOutput<double>& o, std::string* what) {
          o.u1_cmd_pct <= 100 && o.u2_cmd_pct >= 0 && o.u2_cmd_pct <= 100;
 }
 
+// The committed tables with the one-step detection and MMOs (docs/fdi.md, "At the noise limit"):
+// the same firmware guarantees hold on their code paths. Their thresholds are the committed
+// defaults (the guarantees do not depend on them).
+FdiTables<double> OneStepTables() {
+  FdiTables<double> t = TheFdi().Tables();
+  t.params.detection = runtime::DetectionFunction::kOneStep;
+  t.params.actuator.eta_a_threshold = 5.327;
+  t.params.actuator.persistence = 1;
+  t.params.one_step.window_samples = runtime::kOneStepMaxWindow;
+  t.params.one_step.bias_samples = runtime::kOneStepMaxBias;
+  t.params.mmo_form = runtime::MmoForm::kOneStep;
+  return t;
+}
+
 TEST(FdiSystemTest, InitAndStepsAllocateNothing) {
-  const FdiTables<double> t = TheFdi().Tables();
-  auto fdi = std::make_unique<HostFdiSystem>();
-  const double h[3] = {23.3, 21.9, 20.0};
-  Random rng(4242);
-  FdiInput<double> in{};
-  FdiOutput<double> out{};
-  bool finite = true, mmo_ran = false;
-  test::ResetHeapCount();
-  test::SetHeapCounting(true);
-  const FdiInitStatus status = fdi->Init(t, h, 43.5, 10);
-  for (int k = 0; k < 10000; ++k) {
-    in = RandomInput(&rng, false);
-    out = fdi->Step(in);
-    finite = finite && std::isfinite(out.u1_cmd_pct) && std::isfinite(out.u2_cmd_pct);
-    mmo_ran = mmo_ran || out.mmo_active;
+  for (const bool one_step : {false, true}) {
+    SCOPED_TRACE(one_step ? "one-step forms" : "committed forms");
+    const FdiTables<double> t = one_step ? OneStepTables() : TheFdi().Tables();
+    auto fdi = std::make_unique<HostFdiSystem>();
+    const double h[3] = {23.3, 21.9, 20.0};
+    Random rng(4242);
+    FdiInput<double> in{};
+    FdiOutput<double> out{};
+    bool finite = true, mmo_ran = false;
+    test::ResetHeapCount();
+    test::SetHeapCounting(true);
+    const FdiInitStatus status = fdi->Init(t, h, 43.5, 10);
+    for (int k = 0; k < 10000; ++k) {
+      in = RandomInput(&rng, false);
+      out = fdi->Step(in);
+      finite = finite && std::isfinite(out.u1_cmd_pct) && std::isfinite(out.u2_cmd_pct);
+      mmo_ran = mmo_ran || out.mmo_active;
+    }
+    test::SetHeapCounting(false);
+    EXPECT_EQ(status, FdiInitStatus::kOk);
+    EXPECT_EQ(test::HeapCount(), 0);
+    EXPECT_TRUE(finite);
+    EXPECT_TRUE(mmo_ran);  // the replay and the MMO copies were counted too
   }
-  test::SetHeapCounting(false);
-  EXPECT_EQ(status, FdiInitStatus::kOk);
-  EXPECT_EQ(test::HeapCount(), 0);
-  EXPECT_TRUE(finite);
-  EXPECT_TRUE(mmo_ran);  // the replay and the MMO copies were counted too
   // The accounting itself works: an allocation while watching is seen.
   test::ResetHeapCount();
   test::SetHeapCounting(true);
@@ -794,22 +811,25 @@ TEST(FdiSystemTest, InitAndStepsAllocateNothing) {
 }
 
 TEST(FdiSystemTest, RandomAndHugeInputsGiveFiniteOutputs) {
-  const FdiTables<double> t = TheFdi().Tables();
-  for (const bool huge : {false, true}) {
-    SCOPED_TRACE(huge ? "with +-1e300" : "plausible ranges");
-    auto fdi = std::make_unique<HostFdiSystem>();
-    const double h[3] = {23.3, 21.9, 20.0};
-    ASSERT_EQ(fdi->Init(t, h, 43.5, 10), FdiInitStatus::kOk);
-    Random rng(huge ? 7 : 8);
-    bool mmo_seen = false;
-    for (int k = 0; k < 10000; ++k) {
-      const FdiInput<double> in = RandomInput(&rng, huge);
-      const FdiOutput<double> out = fdi->Step(in);
-      std::string what;
-      ASSERT_TRUE(AllFinite(out, &what)) << "sample " << k << ": " << what;
-      mmo_seen = mmo_seen || out.mmo_active;
+  for (const bool one_step : {false, true}) {
+    const FdiTables<double> t = one_step ? OneStepTables() : TheFdi().Tables();
+    for (const bool huge : {false, true}) {
+      SCOPED_TRACE(std::string(huge ? "with +-1e300" : "plausible ranges") +
+                   (one_step ? ", one-step forms" : ""));
+      auto fdi = std::make_unique<HostFdiSystem>();
+      const double h[3] = {23.3, 21.9, 20.0};
+      ASSERT_EQ(fdi->Init(t, h, 43.5, 10), FdiInitStatus::kOk);
+      Random rng(huge ? 7 : 8);
+      bool mmo_seen = false;
+      for (int k = 0; k < 10000; ++k) {
+        const FdiInput<double> in = RandomInput(&rng, huge);
+        const FdiOutput<double> out = fdi->Step(in);
+        std::string what;
+        ASSERT_TRUE(AllFinite(out, &what)) << "sample " << k << ": " << what;
+        mmo_seen = mmo_seen || out.mmo_active;
+      }
+      EXPECT_TRUE(mmo_seen);  // the MMO paths ran, not only the dedicated observers
     }
-    EXPECT_TRUE(mmo_seen);  // the MMO paths ran, not only the dedicated observers
   }
 }
 
@@ -880,30 +900,33 @@ TEST(FdiSystemFloatTest, FloatBuildRaisesTheSameAlarms) {
 
 // Every finite float input, up to +-3e38, gives finite float outputs.
 TEST(FdiSystemFloatTest, HugeInputsGiveFiniteOutputs) {
-  const FloatFdi f(TheFdi().Tables());
-  auto fdi = std::make_unique<FloatHostFdiSystem>();
-  const float h[3] = {23.3f, 21.9f, 20.0f};
-  ASSERT_EQ(fdi->Init(f.tables, h, 43.5f, 10.0f), FdiInitStatus::kOk);
-  Random rng(9);
-  auto value = [&rng](double lo, double hi) {
-    const double r = rng.Uniform();
-    if (r < 0.15) return rng.Uniform() < 0.5 ? 3e38f : -3e38f;
-    return float(rng.Uniform(lo, hi));
-  };
-  bool mmo_seen = false;
-  for (int k = 0; k < 10000; ++k) {
-    runtime::FdiInput<float> in{};
-    for (float& x : in.h_cm) x = value(-5, 70);
-    in.u1_seen_pct = value(-10, 110);
-    in.u2_seen_pct = value(-10, 110);
-    in.u1_loop_ma = value(0, 22);
-    in.h3_ref_cm = value(0, 60);
-    const FdiOutput<double> out = runtime::ConvertFdiOutput<double, float>(fdi->Step(in));
-    std::string what;
-    ASSERT_TRUE(AllFinite(out, &what)) << "sample " << k << ": " << what;
-    mmo_seen = mmo_seen || out.mmo_active;
+  for (const bool one_step : {false, true}) {
+    SCOPED_TRACE(one_step ? "one-step forms" : "committed forms");
+    const FloatFdi f(one_step ? OneStepTables() : TheFdi().Tables());
+    auto fdi = std::make_unique<FloatHostFdiSystem>();
+    const float h[3] = {23.3f, 21.9f, 20.0f};
+    ASSERT_EQ(fdi->Init(f.tables, h, 43.5f, 10.0f), FdiInitStatus::kOk);
+    Random rng(9);
+    auto value = [&rng](double lo, double hi) {
+      const double r = rng.Uniform();
+      if (r < 0.15) return rng.Uniform() < 0.5 ? 3e38f : -3e38f;
+      return float(rng.Uniform(lo, hi));
+    };
+    bool mmo_seen = false;
+    for (int k = 0; k < 10000; ++k) {
+      runtime::FdiInput<float> in{};
+      for (float& x : in.h_cm) x = value(-5, 70);
+      in.u1_seen_pct = value(-10, 110);
+      in.u2_seen_pct = value(-10, 110);
+      in.u1_loop_ma = value(0, 22);
+      in.h3_ref_cm = value(0, 60);
+      const FdiOutput<double> out = runtime::ConvertFdiOutput<double, float>(fdi->Step(in));
+      std::string what;
+      ASSERT_TRUE(AllFinite(out, &what)) << "sample " << k << ": " << what;
+      mmo_seen = mmo_seen || out.mmo_active;
+    }
+    EXPECT_TRUE(mmo_seen);
   }
-  EXPECT_TRUE(mmo_seen);
 }
 
 // A float output with every field set to a distinct value.

@@ -107,8 +107,18 @@ TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
   for (int x = 0; x < kMmoNumModels; ++x) {
     EXPECT_TRUE(std::isfinite(static_cast<double>(d.f[x]))) << x;
   }
-  EXPECT_FALSE(d.b[kMmoModelA]);  // huge - the huge bias: a path of 0
-  EXPECT_TRUE(d.b[kMmoModelB]);   // clamped at the path limit
+  EXPECT_TRUE(d.b[kMmoModelB]);  // clamped at the path limit
+  // A huge anchor (the mean path before a change of huge readings) is clamped like the path.
+  OneStepMmo<T> far;
+  far.Start(huge, T(0), T(0.0025));
+  for (int k = 0; k < 600; ++k) {
+    const T r[kMmoNumModels] = {T(0), T(1), T(1), T(1)};
+    far.Add(r, kOneStepMmoMaxHorizon);
+  }
+  const MmoDecision<T> e = far.Decide(Gamma<T>(T(1)), {T(16), T(16), 600});
+  for (int x = 0; x < kMmoNumModels; ++x) {
+    EXPECT_TRUE(std::isfinite(static_cast<double>(e.f[x]))) << x;
+  }
   OneStepMmo<T> bad_variance;
   bad_variance.Start(T(0), T(0), T(0));
   bad_variance.Add(skipped, 10);

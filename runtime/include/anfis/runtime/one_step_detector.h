@@ -31,8 +31,9 @@
 // samples after Reset.
 //
 // Memory: a ring of kOneStepMaxWindow + kOneStepMaxBias residuals of T in the object; no heap,
-// exceptions or I/O; Step is O(W + L). A non-finite residual is stored as 0 (no evidence), so z
-// and every deviation are finite for every input. Instantiated for float and double.
+// exceptions or I/O; Step is O(W + L). A non-finite residual is stored as 0 (no evidence) and a
+// finite one clamped to +-kOneStepMaxResidualCm, so z and every deviation are finite for every
+// input. Instantiated for float and double.
 #pragma once
 
 #include <cstddef>
@@ -45,6 +46,9 @@ namespace anfis::runtime {
 // Capacity of every detector (fdi_fields.h bounds the configuration by these).
 constexpr std::uint32_t kOneStepMaxWindow = 30;  // W, samples
 constexpr std::uint32_t kOneStepMaxBias = 120;   // L, samples
+// Residuals are clamped to +-this before they are stored (a level error beyond it is no level),
+// so that no window sum overflows, in float either.
+constexpr double kOneStepMaxResidualCm = 1000.0;
 
 template <typename T>
 struct OneStepDetectorConfig {
@@ -93,7 +97,11 @@ class OneStepDetector {
   T Step(T residual) {
     if (!valid_) return T(0);
     head_ = head_ + 1 == kRing ? 0 : head_ + 1;
-    ring_[head_] = IsFinite(residual) ? residual : T(0);
+    const T limit = static_cast<T>(kOneStepMaxResidualCm);
+    ring_[head_] = !IsFinite(residual) ? T(0)
+                   : residual > limit  ? limit
+                   : residual < -limit ? -limit
+                                       : residual;
     if (count_ < kRing) ++count_;
     const std::uint32_t w = config_.window_samples;
     const std::uint32_t l = config_.bias_samples;

@@ -30,8 +30,9 @@
 // stated false-alarm probability p), Gamma as in eq. (22) from the calibration's fault runs.
 //
 // Memory: a few scalars per hypothesis; no heap, exceptions or I/O. The path uses at most
-// horizon_samples samples after tau, and each E_X is clamped to +-kOneStepMmoPathLimitCm, so every
-// sum is finite; a non-finite residual is skipped. Instantiated for float and double.
+// horizon_samples samples after tau, and each E_X, the anchor and the bias are clamped to
+// +-kOneStepMmoPathLimitCm, so every sum is finite; a non-finite residual is skipped. Instantiated
+// for float and double.
 #pragma once
 
 #include <cmath>
@@ -58,8 +59,9 @@ class OneStepMmo {
   // A new path after a change: anchor c (cm), bias b (cm/sample), reading variance sigma^2 (cm^2,
   // > 0; a non-positive or non-finite one gives decisions that identify nothing).
   void Start(T anchor_cm, T bias_cm, T variance_cm2) {
-    anchor_ = IsFinite(anchor_cm) ? anchor_cm : T(0);
-    bias_ = IsFinite(bias_cm) ? bias_cm : T(0);
+    // Both within the path's limit (a path is clamped to it), so every error stays finite.
+    anchor_ = Limit(anchor_cm);
+    bias_ = Limit(bias_cm);
     variance_ = variance_cm2;
     samples_ = 0;
     for (int x = 0; x < kMmoNumModels; ++x) {
@@ -119,6 +121,12 @@ class OneStepMmo {
   }
 
  private:
+  static T Limit(T v) {
+    const T limit = static_cast<T>(kOneStepMmoPathLimitCm);
+    if (!IsFinite(v)) return T(0);
+    return v > limit ? limit : (v < -limit ? -limit : v);
+  }
+
   T anchor_ = T(0);
   T bias_ = T(0);
   T variance_ = T(0);
