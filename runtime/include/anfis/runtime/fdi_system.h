@@ -667,6 +667,12 @@ class FdiSystem {
     }
   }
 
+  // The one-step detector's change time of the last sample, at least one sample back.
+  std::uint32_t OneStepChange() const {
+    const std::uint32_t n = one_step_.EstimateChangeSamples();
+    return n > 0 ? n : 1u;
+  }
+
   // ---- The one-step form of the MMOs (one_step_mmo.h).
   static constexpr std::size_t kHistory = Observer::kHistory;
 
@@ -702,10 +708,7 @@ class FdiSystem {
     f_act_samples_ = 0;
     os_quiet_samples_ = 0;
     // The loop was last alive `since_loop_ok_` samples back: the change is there.
-    std::uint32_t change = loop_lost_at_start ? since_loop_ok_
-                           : one_step_.EstimateChangeSamples() > 0
-                               ? one_step_.EstimateChangeSamples()
-                               : 1u;
+    std::uint32_t change = loop_lost_at_start ? since_loop_ok_ : OneStepChange();
     // Within the configured rewind (not the ring's capacity, so that every build of the same
     // configuration decides alike) and the samples stored.
     const std::size_t newest_back = ring_count_ > 0 ? ring_count_ - 1 : 0;
@@ -819,6 +822,10 @@ class FdiSystem {
     f_act_samples_ = 0;
     const std::size_t w = params_.mmo_rewind_samples;
     T estimate;
+    // The one-step detector's change time, estimated once (O(W^2)) for the three MMOs.
+    const std::uint32_t knee =
+        params_.detection == DetectionFunction::kOneStep && !loop_lost_at_start ? OneStepChange()
+                                                                                : 1u;
     for (int i = 0; i < 3; ++i) {
       if (w == 0) {
         // No rewind: the copies start from the dedicated observer at k.
@@ -833,11 +840,10 @@ class FdiSystem {
       // the loop is lost, of the detection function otherwise), at most W and at most k samples.
       // The one-step detector estimates the change time itself: its window starts after the
       // sample n* back, which is where the copies start.
-      const std::uint32_t onset =
-          loop_lost_at_start ? since_loop_ok_ + 1u
-          : params_.detection == DetectionFunction::kOneStep
-              ? (one_step_.EstimateChangeSamples() > 0 ? one_step_.EstimateChangeSamples() : 1u)
-              : since_low_ + 1u;
+      const std::uint32_t onset = loop_lost_at_start ? since_loop_ok_ + 1u
+                                  : params_.detection == DetectionFunction::kOneStep
+                                      ? knee
+                                      : since_low_ + 1u;
       std::size_t back0 = samples_ <= w ? samples_ : w;
       if (onset < back0) back0 = onset;
       // Bring a copy of the twin (at k - W) forward with the actual inputs to k - back0.
