@@ -97,7 +97,11 @@ ObserverSpec WithSensorLags(const ObserverSpec& base, int lags) {
     if (placed) continue;
     placed = true;
     for (const std::string& s : sensors) {
-      for (int lag = 0; lag <= lags; ++lag) spec.regressors.push_back({s, lag});
+      // The searched lags keep the sensor's place in the premises (off if any of its was off).
+      bool premise = true;
+      for (const ObserverRegressor& b : base.regressors)
+        premise = premise && (b.signal != s || b.premise);
+      for (int lag = 0; lag <= lags; ++lag) spec.regressors.push_back({s, lag, premise});
     }
   }
   return spec;
@@ -140,8 +144,11 @@ trainer::StructureEvaluation Score(const AnfisModel& model,
 
 nlohmann::ordered_json RegressorsJson(const ObserverSpec& spec) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
-  for (const ObserverRegressor& r : spec.regressors)
-    a.push_back({{"signal", r.signal}, {"lag", r.lag}});
+  for (const ObserverRegressor& r : spec.regressors) {
+    nlohmann::ordered_json j = {{"signal", r.signal}, {"lag", r.lag}};
+    if (!r.premise) j["premise"] = false;
+    a.push_back(std::move(j));
+  }
   return a;
 }
 

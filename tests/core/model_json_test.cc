@@ -137,6 +137,43 @@ TEST(ModelJson, RoundTripKeepsEveryBitAndEveryOutput) {
   }
 }
 
+TEST(ModelJson, AnInputOutsideThePremisesIsWrittenReadAndChecked) {
+  AnfisModel m = ObserverScatter();
+  m.mutable_input(1).premise = false;
+  EXPECT_NE(m.FindProblem(), std::nullopt);  // its five MFs differ
+  EXPECT_EQ(m.FindProblem()->path, "/inputs/1/premise");
+  for (size_t r = 0; r < m.num_rules(); ++r) {
+    m.set_mf(1, r, MembershipFunction::Gaussian(0.5, 1000.0));
+  }
+  ASSERT_TRUE(m.IsValid(nullptr));
+  const std::string text = ModelToJson(m);
+  EXPECT_NE(text.find("\"premise\": false"), std::string::npos);
+  EXPECT_EQ(ModelToJson(ObserverScatter()).find("premise"), std::string::npos);  // only when off
+  const AnfisModel back = ParseModelJson(text, "m.json");
+  EXPECT_FALSE(back.inputs()[1].premise);
+  EXPECT_TRUE(back.inputs()[0].premise);
+  EXPECT_EQ(ModelToJson(back), text);
+  // y is affine in that input: equal steps of u1 give equal steps of y.
+  const std::vector<double> lo = {21.0, 10.0, 19.0}, mid = {21.0, 55.0, 19.0},
+                            hi = {21.0, 100.0, 19.0};
+  EXPECT_NEAR(back.Evaluate(hi) - back.Evaluate(mid), back.Evaluate(mid) - back.Evaluate(lo),
+              1e-12);
+  // A file whose input outside the premises has differing MFs is refused where it says so.
+  nlohmann::ordered_json bad = nlohmann::ordered_json::parse(text);
+  bad["rules"][3]["mfs"][1]["c"] = 0.4;
+  try {
+    ParseModelJson(bad.dump(2), "bad.json");
+    FAIL() << "differing MFs on an input outside the premises were accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "bad.json: /inputs/1/premise");
+    EXPECT_NE(std::string(e.what_only()).find("rule 3"), std::string::npos) << e.what_only();
+  }
+  AnfisModel grid = StaticGrid();
+  grid.mutable_input(0).premise = false;
+  ASSERT_NE(grid.FindProblem(), std::nullopt);
+  EXPECT_EQ(grid.FindProblem()->path, "/inputs/0/premise");
+}
+
 TEST(ModelJson, SaveLoadSaveIsByteIdentical) {
   const std::string first = TempPath("first.json");
   const std::string second = TempPath("second.json");

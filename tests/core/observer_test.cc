@@ -147,6 +147,19 @@ TEST(ObserverSpec, ErrorsNameTheJsonPath) {
   EXPECT_EQ(SpecErrorWhere(obs(R"({"signal": "h3_cm", "lag": 1, "lagg": 2})"), &what),
             "spec.json: /observers/0/regressors/0/lagg");
   EXPECT_NE(what.find("unknown field"), std::string::npos) << what;
+  EXPECT_EQ(SpecErrorWhere(obs(R"({"signal": "h3_cm", "lag": 1, "premise": false})"), &what),
+            "spec.json: /observers/0/regressors");
+  EXPECT_NE(what.find("at least one"), std::string::npos) << what;
+  EXPECT_EQ(SpecErrorWhere(obs(R"({"signal": "h3_cm", "lag": 1, "premise": 0})"), &what),
+            "spec.json: /observers/0/regressors/0/premise");
+  {
+    const ObserverSpecSet set =
+        SpecFrom(obs(ok_reg + R"(, {"signal": "u1_pct", "lag": 1, "premise": false})"));
+    ASSERT_EQ(set.observers[0].regressors.size(), 2u);
+    EXPECT_TRUE(set.observers[0].regressors[0].premise);
+    EXPECT_FALSE(set.observers[0].regressors[1].premise);
+    EXPECT_FALSE(set.observers[0].ModelInputs()[1].premise);
+  }
   EXPECT_EQ(SpecErrorWhere(obs(ok_reg, R"(, "mfs": 3)"), &what), "spec.json: /observers/0/mfs");
   EXPECT_EQ(SpecErrorWhere(obs(R"({"signal": "h2_cm", "lag": 1})"), &what),
             "spec.json: /observers/0/regressors/0/signal");

@@ -165,6 +165,40 @@ TEST(PremiseTest, CeresAndJangStepsLowerTheLossWithinBounds) {
   }
 }
 
+// Hybrid learning moves the premise MFs but never those of an input outside the premises: the
+// trained model stays exactly affine in it.
+TEST(HybridTest, AnInputOutsideThePremisesKeepsItsSharedMf) {
+  Random rng(31);
+  Dataset d;
+  d.input_names = {"h_cm", "u_pct"};
+  d.output_name = "y";
+  d.x.resize(300, 2);
+  d.y.resize(300);
+  for (Eigen::Index k = 0; k < d.x.rows(); ++k) {
+    d.x(k, 0) = rng.Uniform(0.0, 10.0);
+    d.x(k, 1) = rng.Uniform(0.0, 100.0);
+    d.y(k) = std::tanh(d.x(k, 0) - 5.0) + 0.02 * d.x(k, 1) + 0.01 * rng.Normal();
+  }
+  GridOptions grid;
+  grid.mfs_per_input = {3};
+  grid.in_premise = {true, false};
+  AnfisModel m = InitGrid(d, grid);
+  const MembershipFunction shared = m.mf(1, 0);
+  const std::vector<double> before = GetPremiseParameters(m);
+  TrainOptions options;
+  options.max_iterations = 5;
+  const TrainSummary s = TrainHybrid(d, nullptr, options, &m);
+  EXPECT_EQ(s.num_premise_parameters, 6u);  // input 0's three centres and widths
+  EXPECT_NE(GetPremiseParameters(m), before);
+  EXPECT_EQ(m.mf(1, 0).centre, shared.centre);
+  EXPECT_EQ(m.mf(1, 0).width, shared.width);
+  ASSERT_TRUE(m.IsValid(nullptr));
+  for (double h : {1.0, 5.0, 9.0}) {
+    EXPECT_NEAR(m.Evaluate({h, 80.0}) - m.Evaluate({h, 40.0}),
+                m.Evaluate({h, 40.0}) - m.Evaluate({h, 0.0}), 1e-10);
+  }
+}
+
 TEST(HybridTest, ReturnsTheModelWithTheLowestCheckingError) {
   Random rng(23);
   // Few noisy samples and 9 rules: the checking error eventually rises (over-fitting).

@@ -11,6 +11,7 @@
 #include "anfis/core/util/error.h"
 #include "anfis/core/util/random.h"
 #include "anfis/runtime/membership.h"
+#include "anfis/trainer/premise.h"
 
 namespace anfis::trainer {
 namespace {
@@ -180,6 +181,46 @@ TEST(ScatterInitTest, OneRulePerClusterWithSigmaFromTheRadius) {
   }
   EXPECT_LT(ComputeRmse(m, data), 1e-9);  // linear target: exact after the first LS fit
   data.x.col(0).setConstant(1.0);
+  EXPECT_THROW(InitScatter(data, options), Error);
+}
+
+// y nonlinear in h and affine in u with an h-dependent slope: the trained model is exactly affine
+// in u, with one shared MF on it, held by the premise step.
+TEST(ScatterInitTest, AnInputOutsideThePremisesEntersTheConsequentsOnly) {
+  Random rng(5);
+  Dataset data = PlaneData(400, &rng);
+  for (Eigen::Index k = 0; k < data.x.rows(); ++k) {
+    const double h = data.x(k, 0), u = data.x(k, 1);
+    data.y(k) = std::sin(h / 8.0) + 0.01 * u * (1.0 + h / 50.0);
+  }
+  ScatterOptions options;
+  options.subclust.radii = {0.4};
+  options.in_premise = {true, false};
+  const AnfisModel m = InitScatter(data, options);
+  ASSERT_TRUE(m.IsValid(nullptr));
+  EXPECT_TRUE(m.inputs()[0].premise);
+  EXPECT_FALSE(m.inputs()[1].premise);
+  ASSERT_GT(m.num_rules(), 1u);
+  for (size_t r = 0; r < m.num_rules(); ++r) {
+    EXPECT_EQ(m.mf(1, r).centre, OutsidePremiseMf().centre);
+    EXPECT_EQ(m.mf(1, r).width, OutsidePremiseMf().width);
+  }
+  // The premise step has no parameter on u: only input 0's centres and widths.
+  EXPECT_EQ(PremiseSlots(m).size(), 2 * m.num_rules());
+  for (double h : {12.0, 30.0, 47.0}) {
+    const double y0 = m.Evaluate({h, 0.0}), y1 = m.Evaluate({h, 50.0}), y2 = m.Evaluate({h, 100.0});
+    EXPECT_NEAR(y2 - y1, y1 - y0, 1e-10) << "h = " << h;
+  }
+  GridOptions grid;
+  grid.mfs_per_input = {3};
+  grid.in_premise = {true, false};
+  const AnfisModel g = InitGrid(data, grid);
+  EXPECT_EQ(g.num_rules(), 3u);
+  EXPECT_EQ(g.mf_count(1), 1u);
+  EXPECT_FALSE(g.inputs()[1].premise);
+  options.in_premise = {false, false};
+  EXPECT_THROW(InitScatter(data, options), Error);
+  options.in_premise = {true};
   EXPECT_THROW(InitScatter(data, options), Error);
 }
 

@@ -169,13 +169,7 @@ std::string TrainSummary::BriefReport() const {
   return out;
 }
 
-size_t NumPremiseParameters(const AnfisModel& model) {
-  size_t count = 0;
-  for (runtime::MembershipKind kind : model.mf_kinds()) {
-    count += kind == runtime::MembershipKind::kGeneralizedBell ? 3 : 2;
-  }
-  return count;
-}
+size_t NumPremiseParameters(const AnfisModel& model) { return PremiseSlots(model).size(); }
 
 TrainSummary TrainHybrid(const Dataset& train, const Dataset* check, const TrainOptions& options,
                          AnfisModel* model) {

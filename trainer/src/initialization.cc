@@ -1,5 +1,6 @@
 #include "anfis/trainer/initialization.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -33,6 +34,20 @@ void ScaleToRange(const Dataset& data, const std::string& where, AnfisModel* mod
   }
 }
 
+// The per-input premise mask of the options: all true when empty; at least one input kept.
+std::vector<bool> PremiseMask(const std::vector<bool>& in_premise, size_t n,
+                              const std::string& where) {
+  if (in_premise.empty()) return std::vector<bool>(n, true);
+  if (in_premise.size() != n) {
+    throw Error(where, "in_premise has " + std::to_string(in_premise.size()) + " entries for " +
+                           std::to_string(n) + " inputs");
+  }
+  if (std::none_of(in_premise.begin(), in_premise.end(), [](bool b) { return b; })) {
+    throw Error(where, "every input is outside the premises; at least one must define the rules");
+  }
+  return in_premise;
+}
+
 void FinishModel(const Dataset& data, const LeastSquaresOptions& ls, AnfisModel* model) {
   model->set_name(data.output_name.empty() ? "anfis" : data.output_name);
   model->set_output(data.output_name);
@@ -41,6 +56,8 @@ void FinishModel(const Dataset& data, const LeastSquaresOptions& ls, AnfisModel*
 }
 
 }  // namespace
+
+MembershipFunction OutsidePremiseMf() { return MembershipFunction::Gaussian(0.5, 1000.0); }
 
 bool GridOptions::IsValid(std::string* error) const {
   std::string e;
@@ -99,11 +116,21 @@ AnfisModel InitGrid(const Dataset& data, const GridOptions& options) {
     counts[i] =
         options.mfs_per_input.size() == 1 ? options.mfs_per_input[0] : options.mfs_per_input[i];
   }
-  AnfisModel model = AnfisModel::Grid(InputsOf(data), counts);
+  const std::vector<bool> in_premise = PremiseMask(options.in_premise, n, where);
+  for (size_t i = 0; i < n; ++i) {
+    if (!in_premise[i]) counts[i] = 1;
+  }
+  std::vector<ModelInput> inputs = InputsOf(data);
+  for (size_t i = 0; i < n; ++i) inputs[i].premise = in_premise[i];
+  AnfisModel model = AnfisModel::Grid(std::move(inputs), counts);
   ScaleToRange(data, where, &model);
   const double kHalfWidthToSigma = 1.0 / std::sqrt(2.0 * std::log(2.0));
   for (size_t i = 0; i < n; ++i) {
     const size_t m = counts[i];
+    if (!in_premise[i]) {
+      model.set_mf(i, 0, OutsidePremiseMf());
+      continue;
+    }
     // A single MF covers the whole range, crossing 0.5 at its ends.
     const double half_spacing = m == 1 ? 0.5 : 0.5 / static_cast<double>(m - 1);
     for (size_t j = 0; j < m; ++j) {
@@ -208,7 +235,6 @@ AnfisModel InitScatter(const Dataset& data, const ScatterOptions& options) {
   if (!options.IsValid(&error)) throw Error(where, "invalid options: " + error);
   data.Validate(where);
   const size_t n = data.num_inputs();
-  const Eigen::Index ni = static_cast<Eigen::Index>(n);
   const size_t dims = n + (options.cluster_output ? 1 : 0);
   SubclustOptions sub = options.subclust;
   if (sub.radii.size() == n && options.cluster_output) sub.radii.push_back(sub.radii.back());
@@ -216,26 +242,47 @@ AnfisModel InitScatter(const Dataset& data, const ScatterOptions& options) {
     throw Error(where, "radii has " + std::to_string(options.subclust.radii.size()) +
                            " entries for " + std::to_string(n) + " inputs");
   }
-  Eigen::MatrixXd points(data.x.rows(), static_cast<Eigen::Index>(dims));
-  points.leftCols(ni) = data.x;
+  const std::vector<bool> in_premise = PremiseMask(options.in_premise, n, where);
+  // The clustered dimensions: the premise inputs, then y; column[d] is the input of dimension d.
+  std::vector<size_t> column;
+  for (size_t i = 0; i < n; ++i) {
+    if (in_premise[i]) column.push_back(i);
+  }
+  const Eigen::Index kept = static_cast<Eigen::Index>(column.size());
+  if (sub.radii.size() != 1) {
+    std::vector<double> radii;
+    for (size_t i : column) radii.push_back(sub.radii[i]);
+    if (options.cluster_output) radii.push_back(sub.radii.back());
+    sub.radii = std::move(radii);
+  }
+  Eigen::MatrixXd points(data.x.rows(), kept + (options.cluster_output ? 1 : 0));
+  for (Eigen::Index d = 0; d < kept; ++d) {
+    points.col(d) = data.x.col(static_cast<Eigen::Index>(column[static_cast<size_t>(d)]));
+  }
   if (options.cluster_output) {
     if (!(data.y.maxCoeff() > data.y.minCoeff())) {
       throw Error(where, "output '" + data.output_name + "' is constant (zero variance)");
     }
-    points.col(ni) = data.y;
+    points.col(kept) = data.y;
   }
   AnfisModel probe = AnfisModel::Grid(InputsOf(data), std::vector<size_t>(n, 1));
   ScaleToRange(data, where, &probe);  // names a constant input before clustering does
   const SubclustResult clusters = Subclust(points, sub);
+  std::vector<ModelInput> inputs = InputsOf(data);
+  for (size_t i = 0; i < n; ++i) inputs[i].premise = in_premise[i];
   AnfisModel model =
-      AnfisModel::Scatter(InputsOf(data), static_cast<size_t>(clusters.centres.rows()));
+      AnfisModel::Scatter(std::move(inputs), static_cast<size_t>(clusters.centres.rows()));
+  for (size_t i = 0; i < n; ++i) model.set_scaling(i, probe.offset(i), probe.scale(i));
   for (size_t i = 0; i < n; ++i) {
-    const Eigen::Index ii = static_cast<Eigen::Index>(i);
-    model.set_scaling(i, probe.offset(i), probe.scale(i));
-    const double sigma_z = clusters.sigmas(ii) / probe.scale(i);
+    if (in_premise[i]) continue;
+    for (size_t r = 0; r < model.num_rules(); ++r) model.set_mf(i, r, OutsidePremiseMf());
+  }
+  for (Eigen::Index d = 0; d < kept; ++d) {
+    const size_t i = column[static_cast<size_t>(d)];
+    const double sigma_z = clusters.sigmas(d) / probe.scale(i);
     for (size_t r = 0; r < model.num_rules(); ++r) {
       const double c_z =
-          (clusters.centres(static_cast<Eigen::Index>(r), ii) - probe.offset(i)) / probe.scale(i);
+          (clusters.centres(static_cast<Eigen::Index>(r), d) - probe.offset(i)) / probe.scale(i);
       model.set_mf(i, r, MembershipFunction::Gaussian(c_z, sigma_z));
     }
   }

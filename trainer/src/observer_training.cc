@@ -126,6 +126,9 @@ ObserverTrainingResult TrainObserver(const ObserverSpec& spec,
     least_squares.relative_ridge = options.ridge;
   }
 
+  std::vector<bool> in_premise;
+  for (const ObserverRegressor& r : spec.regressors) in_premise.push_back(r.premise);
+
   ObserverTrainingResult result;
   result.train_rows = train.num_samples();
   result.check_rows = check.num_samples();
@@ -133,12 +136,14 @@ ObserverTrainingResult TrainObserver(const ObserverSpec& spec,
     GridOptions grid;
     grid.mfs_per_input = {options.mfs};
     grid.least_squares = least_squares;
+    grid.in_premise = in_premise;
     result.model = InitGrid(train, grid);
   } else if (options.init == "subclust") {
     ScatterOptions scatter;
     scatter.subclust.radii = {options.radius};
     scatter.subclust.num_threads = options.num_threads;
     scatter.least_squares = least_squares;
+    scatter.in_premise = in_premise;
     result.model = InitScatter(train, scatter);
   } else {
     throw Error("training options", "init \"" + options.init + "\" is not subclust or grid");

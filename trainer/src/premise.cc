@@ -270,13 +270,18 @@ double HalfSumSquares(const std::vector<double>& r) {
 
 std::vector<size_t> PremiseSlots(const AnfisModel& model) {
   std::vector<size_t> slots;
-  for (size_t k = 0; k < model.num_mfs(); ++k) {
-    slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfCentre);
-    slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfWidth);
-    if (model.mf_kinds()[k] == MembershipKind::kGeneralizedBell) {
-      slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfShape);
+  for (size_t i = 0; i < model.num_inputs(); ++i) {
+    if (!model.inputs()[i].premise) continue;  // its shared MF stays as it is
+    for (size_t j = 0; j < model.mf_count(i); ++j) {
+      const size_t k = model.MfIndex(i, j);
+      slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfCentre);
+      slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfWidth);
+      if (model.mf_kinds()[k] == MembershipKind::kGeneralizedBell) {
+        slots.push_back(k * runtime::kMembershipParamStride + runtime::kMfShape);
+      }
     }
   }
+  std::sort(slots.begin(), slots.end());  // the layout's order, whatever the partition
   return slots;
 }
 

@@ -1,5 +1,6 @@
 #include "anfis/core/model/anfis_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -317,6 +318,23 @@ std::optional<ModelProblem> AnfisModel::FindProblem() const {
       for (size_t j = 0; j < mf_counts_[i]; ++j) {
         const size_t k = mf_bases_[i] + j;
         f.Membership(path + "/mfs/" + std::to_string(j), &mf_params_[k * kStride], mf_kinds_[k]);
+      }
+      if (!in.premise && mf_counts_[i] != 1) {
+        f.Report(path + "/premise", "an input outside the premises has one MF, found " +
+                                        std::to_string(mf_counts_[i]));
+      }
+    } else if (!in.premise) {
+      const size_t k0 = mf_bases_[i];
+      for (size_t r = 1; r < num_rules_ && !f.found(); ++r) {
+        const size_t k = k0 + r;
+        if (mf_kinds_[k] != mf_kinds_[k0] ||
+            !std::equal(&mf_params_[k * kStride], &mf_params_[(k + 1) * kStride],
+                        &mf_params_[k0 * kStride])) {
+          f.Report(path + "/premise",
+                   "an input outside the premises has the same MF in every "
+                   "rule; rule " +
+                       std::to_string(r) + "'s differs from rule 0's");
+        }
       }
     }
   }

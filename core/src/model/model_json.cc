@@ -88,15 +88,16 @@ AnfisModel ParseModelJson(const std::string& text, const std::string& source) {
   for (size_t i = 0; i < n; ++i) {
     const JsonCursor in = inputs_json[i];
     if (observer && grid) {
-      in.RejectUnknownKeys({"name", "signal", "lag", "offset", "scale", "mfs"});
+      in.RejectUnknownKeys({"name", "signal", "lag", "offset", "scale", "premise", "mfs"});
     } else if (observer) {
-      in.RejectUnknownKeys({"name", "signal", "lag", "offset", "scale"});
+      in.RejectUnknownKeys({"name", "signal", "lag", "offset", "scale", "premise"});
     } else if (grid) {
-      in.RejectUnknownKeys({"name", "offset", "scale", "mfs"});
+      in.RejectUnknownKeys({"name", "offset", "scale", "premise", "mfs"});
     } else {
-      in.RejectUnknownKeys({"name", "offset", "scale"});
+      in.RejectUnknownKeys({"name", "offset", "scale", "premise"});
     }
     inputs[i].name = in["name"].String();
+    if (in.Has("premise")) inputs[i].premise = in["premise"].Bool();
     if (observer) {
       inputs[i].signal = in["signal"].String();
       inputs[i].lag = static_cast<int>(in["lag"].IntegerInRange(0, kMaxObserverLag));
@@ -207,6 +208,7 @@ std::string ModelToJson(const AnfisModel& model) {
     }
     ij["offset"] = model.offset(i);
     ij["scale"] = model.scale(i);
+    if (!in.premise) ij["premise"] = false;  // written only when off: older files are unchanged
     if (grid) {
       nlohmann::ordered_json mfs = nlohmann::ordered_json::array();
       for (size_t m = 0; m < model.mf_count(i); ++m) mfs.push_back(MembershipJson(model.mf(i, m)));

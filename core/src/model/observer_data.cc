@@ -1,5 +1,6 @@
 #include "anfis/core/model/observer_data.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "anfis/core/util/atomic_file.h"
@@ -44,7 +45,7 @@ ObserverSpec ParseOne(const JsonCursor& o, const nlohmann::json& shared_training
   }
   for (size_t i = 0; i < n; ++i) {
     const JsonCursor r = regs[i];
-    r.RejectUnknownKeys({"signal", "lag"});
+    r.RejectUnknownKeys({"signal", "lag", "premise"});
     ObserverRegressor reg;
     const JsonCursor sig = r["signal"];
     reg.signal = sig.String();
@@ -68,12 +69,17 @@ ObserverSpec ParseOne(const JsonCursor& o, const nlohmann::json& shared_training
                (self ? " (the recurrent input \"self\" needs lag >= 1)" : ""));
     }
     reg.lag = static_cast<int>(v);
+    if (r.Has("premise")) reg.premise = r["premise"].Bool();
     for (const ObserverRegressor& other : spec.regressors) {
       if (other.signal == reg.signal && other.lag == reg.lag) {
         r.Fail("regressor " + RegressorName(reg) + " is listed twice");
       }
     }
     spec.regressors.push_back(reg);
+  }
+  if (std::none_of(spec.regressors.begin(), spec.regressors.end(),
+                   [](const ObserverRegressor& r) { return r.premise; })) {
+    regs.Fail("every regressor has \"premise\": false; at least one must define the rules");
   }
   spec.training = shared_training;
   if (o.Has("training")) {
@@ -100,7 +106,7 @@ int ObserverSpec::MaxLag() const {
 std::vector<ModelInput> ObserverSpec::ModelInputs() const {
   std::vector<ModelInput> inputs;
   for (const ObserverRegressor& r : regressors)
-    inputs.push_back({RegressorName(r), r.signal, r.lag});
+    inputs.push_back({RegressorName(r), r.signal, r.lag, r.premise});
   return inputs;
 }
 

@@ -41,9 +41,16 @@ struct GridOptions {
   std::vector<size_t> mfs_per_input = {2};  // one count for every input, or one per input (>= 1)
   runtime::MembershipKind mf_kind = runtime::MembershipKind::kGaussian;  // Gaussian or gbell
   LeastSquaresOptions least_squares;                                     // the first consequent fit
+  // Per input (empty: every input): false puts it outside the premises (ModelInput::premise):
+  // one flat MF, kOutsidePremiseMf, instead of mfs_per_input.
+  std::vector<bool> in_premise;
 
   bool IsValid(std::string* error) const;
 };
+
+// The MF of an input outside the premises: Gaussian(c = 0.5, sigma = 1000) in scaled units, the
+// same in every rule, so flat to 1e-7 over the data range (and exactly cancelled by eq. (13)).
+MembershipFunction OutsidePremiseMf();
 
 struct SubclustOptions {
   std::vector<double> radii = {0.5};  // influence radius in (0, 1]: one for all dims, or per dim
@@ -72,6 +79,10 @@ struct ScatterOptions {
   SubclustOptions subclust;    // clustering parameters
   bool cluster_output = true;  // cluster [x y] jointly as genfis2 does (radii: 1, n or n + 1)
   LeastSquaresOptions least_squares;  // the first consequent fit
+  // Per input (empty: every input): false puts it outside the premises (ModelInput::premise).
+  // The clusters are found in the premise inputs (and y) only; radii per dimension, if given,
+  // are still one per input (and y).
+  std::vector<bool> in_premise;
 
   bool IsValid(std::string* error) const;
 };

@@ -53,6 +53,11 @@ struct ModelInput {
   std::string name;    // unique within the model: a column name or e.g. "h3_cm[k-1]"
   std::string signal;  // observer: rig signal ("h3_cm", "u1_pct") or kSelfSignal
   int lag = 0;         // observer: delay in samples, 0 ... kMaxObserverLag (>= 1 for self)
+  // false: the input enters the consequents of eq. (14) only, not the premises. Its MFs are then
+  // one MF shared by every rule (grid: a single MF; scatter: the same MF in every rule), so it
+  // adds the same term to every rule's log strength and cancels in eq. (13): y is affine in it,
+  // with the slope sum_r wbar_r p_{r,i} / scale_i. The trainer holds those MFs fixed.
+  bool premise = true;
 };
 
 // The first problem found by validation: a JSON pointer into the model's file form and a message.
@@ -80,6 +85,8 @@ class AnfisModel {
   size_t mf_count(size_t input) const { return mf_counts_.at(input); }
   // The MF (local to its input, 0 ... mf_count(input) - 1) that `rule` takes on `input`.
   size_t RuleMf(size_t rule, size_t input) const;
+  // The index of MF j of `input` in the runtime layout (mf_kinds(), mf_params() / stride).
+  size_t MfIndex(size_t input, size_t j) const;
 
   // --- Metadata.
   const std::string& name() const { return name_; }
@@ -141,7 +148,6 @@ class AnfisModel {
  private:
   void InitStorage(std::vector<ModelInput> inputs, runtime::Partition partition,
                    std::vector<size_t> mf_counts, size_t num_rules);
-  size_t MfIndex(size_t input, size_t j) const;
 
   std::string name_;
   ModelKind kind_ = ModelKind::kStatic;

@@ -34,8 +34,9 @@ inline constexpr char kObserverSpecSchema[] = "anfis.observers/1";
 
 // One regressor: a log column (or kSelfSignal) delayed by `lag` samples.
 struct ObserverRegressor {
-  std::string signal;  // "h3_cm", "u1_pct", ... or kSelfSignal
-  int lag = 0;         // 0 ... kMaxObserverLag; >= 1 for kSelfSignal
+  std::string signal;   // "h3_cm", "u1_pct", ... or kSelfSignal
+  int lag = 0;          // 0 ... kMaxObserverLag; >= 1 for kSelfSignal
+  bool premise = true;  // false: in the rule consequents only (ModelInput::premise)
 };
 
 // The model input name of a regressor: "h3_cm[k]", "h3_cm[k-1]", "self[k-2]".
