@@ -772,5 +772,31 @@ TEST(FdiCalibrationTest, OneStepFormsFollowTheStatedRateAndIdentifyEachFault) {
   }
 }
 
+// The A/B detectability condition (ab_min_move_pct): a stuck valve moves the loop's command away
+// from its position, so the paper's stuck-at-minimum and stuck-at-maximum runs are named by the
+// committed one-step variant (15 %) and still with the condition at 60 %, but then only once the
+// command has moved that far: later.
+TEST(FdiCalibrationTest, TheABDetectabilityConditionHoldsAAndBBackNearTheirPositions) {
+  FdiConfig config = LoadFdiConfig("models/fdi-variants/one-step.json");
+  ASSERT_EQ(config.params.ab_min_move_pct, 15.0);
+  const ActuatorFault expected[] = {ActuatorFault::kStuckAtMinimum, ActuatorFault::kStuckAtMaximum};
+  double alarm_s[2][2] = {};
+  for (int c = 0; c < 2; ++c) {
+    config.params.ab_min_move_pct = c == 0 ? 15.0 : 60.0;
+    const HostFactory factory(&TheFdi().set, config);
+    for (std::size_t r = 0; r < 2; ++r) {
+      SCOPED_TRACE(std::string(kFaultScenarios[r]) + " at " +
+                   std::to_string(config.params.ab_min_move_pct) + " %");
+      const FdiRunSummary run =
+          RunFdiScenario(plant::LoadScenario(kFaultScenarios[r]), factory.Make(true).get());
+      EXPECT_EQ(run.alarm, expected[r]);
+      EXPECT_EQ(run.false_alarms, 0);
+      alarm_s[c][r] = run.alarm_s;
+    }
+  }
+  EXPECT_GT(alarm_s[1][0], alarm_s[0][0]);  // u1 must first climb to 60 %
+  EXPECT_GE(alarm_s[1][1], alarm_s[0][1]);
+}
+
 }  // namespace
 }  // namespace anfis::validation

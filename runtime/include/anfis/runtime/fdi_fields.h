@@ -97,6 +97,7 @@ constexpr FdiChoices kFdiFuModeChoices = {"::anfis::runtime::FuMode",
   X(kOneStepBias, "/actuator_detection/one_step/bias_samples", one_step.bias_samples, 1, 1, kCount, 1, kOneStepMaxBias, kFdiOptional, 60, kNone, nullptr) \
   X(kOneStepNoise, "/actuator_detection/one_step/noise_cm", one_step.noise_cm, 1, 1, kReal, 0, kFdiInf, kFdiLoOpen | kFdiOptional, 0.07, kNone, nullptr) \
   X(kOneStepDrift, "/actuator_detection/one_step/drift_cm", one_step.drift_cm, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 0, kNone, nullptr) \
+  X(kOneStepNoiseWindow, "/actuator_detection/one_step/noise_window_samples", one_step.noise_window_samples, 1, 1, kCount, 0, kOneStepMaxNoiseWindow, kFdiOptional, 600, kNone, nullptr) \
   X(kMmoObserver, "/mmo/observers/#", mmo_observer[i], 3, 1, kSlot, 0, 5, 0, 0, kNone, "Multiple-model observers, eqs. (20)-(22).") \
   X(kMmoForm, "/mmo/form", mmo_form, 1, 1, kChoice, 0, 1, kFdiOptional, 0, kNone, nullptr) \
   X(kMmoSeparationLlr, "/mmo/one_step/separation_llr", one_step_mmo.separation_llr, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 16.1, kNone, nullptr) \
@@ -112,6 +113,7 @@ constexpr FdiChoices kFdiFuModeChoices = {"::anfis::runtime::FuMode",
   X(kElimination, "/mmo/elimination", mmo_elimination, 1, 1, kFlag, 0, 1, kFdiOptional, 1, kNone, nullptr) \
   X(kCMinMove, "/mmo/c_min_move_pct", c_min_move_pct, 1, 1, kReal, 0, 100, kFdiOptional, 0, kNone, nullptr) \
   X(kCMinControlError, "/mmo/c_min_control_error_cm", c_min_control_error_cm, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 0, kNone, nullptr) \
+  X(kAbMinMove, "/mmo/ab_min_move_pct", ab_min_move_pct, 1, 1, kReal, 0, 100, kFdiOptional, 0, kNone, nullptr) \
   X(kSeparation, "/mmo/separation_cm", mmo_separation_cm, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 0, kNone, nullptr) \
   X(kRewind, "/mmo/rewind_samples", mmo_rewind_samples, 1, 1, kCount, 0, kFdiMaxRewindSamples, 0, 0, kNone, nullptr) \
   X(kLiveZeroEnabled, "/live_zero/enabled", live_zero_enabled, 1, 1, kFlag, 0, 1, 0, 0, kNone, nullptr) \

@@ -39,6 +39,12 @@
 // at least c_min_control_error_cm off the set point in force at the onset: a disturbance the loop
 // has compensated leaves h3 at its set point with the command elsewhere, the same levels as a
 // stuck valve (and a set point changed after the onset would fake the loop's failure to follow).
+// The same holds for A and B when the command is near 0 % or 100 %: a healthy valve then gives
+// the levels of a closed or open one, and the models' small errors decide between them; with
+// ab_min_move_pct > 0, A is identified only while the command is at least that far above 0 %
+// and B only while it is that far below 100 % (a stuck valve moves the loop's command away from
+// its position, so a fault soon meets the condition; a fault at a command within it stays
+// unnamed until then).
 // With mmo_separation_cm = S > 0, eq. (22)'s "b_Y = 1" for the other models Y of model X = A or B
 // is also met while f_Y >= f_X + S: X is identified as soon as it explains the measurement and
 // every other model explains it worse by S, not only once the others have crossed their
@@ -118,6 +124,7 @@ struct FdiParameters {
   bool mmo_elimination;                // a model once above its threshold is out until re-arm
   T c_min_move_pct;                    // C needs |u1 - frozen u1| >= this (detectability), %
   T c_min_control_error_cm;            // C needs |r(onset) - h3| >= this: loop not in control
+  T ab_min_move_pct;                   // A needs u1 >= this, B u1 <= 100 - this; 0 = off, %
   T mmo_separation_cm;                 // S: the others are out when S worse than X; 0 = off, cm
   std::uint32_t rearm_samples;         // re-arm after this long without alarm; 0 = never
   DetectionFunction detection;         // eq. (19), the tank-1 residual or the one-step change
@@ -472,7 +479,8 @@ class FdiSystem {
     T z = T(0);
     if (params_.detection == DetectionFunction::kOneStep || params_.mmo_form == MmoForm::kOneStep) {
       out.one_step_residual_cm = OneStepResidual(in.h_cm[0]);
-      z = one_step_.Step(out.one_step_residual_cm);
+      // The noise estimate learns while no MMO runs (normal operation).
+      z = one_step_.Step(out.one_step_residual_cm, !mmo_active_);
     }
     if (params_.detection != DetectionFunction::kPaper) {
       using fdi_internal::SaturatingProduct;
@@ -534,7 +542,7 @@ class FdiSystem {
       for (int i = 0; i < 3; ++i) {
         for (int m = 0; m < kMmoNumModels; ++m) out.mmo_estimate[i][m] = os_prediction_[i][m];
         out.mmo[i] = os_mmo_[i].Decide(params_.mmo_thresholds[i], params_.one_step_mmo);
-        ApplyCConditions(i, u1_seen, in.h_cm[2], &out.mmo[i]);
+        ApplyDetectability(i, u1_seen, in.h_cm[2], &out.mmo[i]);
       }
     } else if (mmo_active_) {
       for (int i = 0; i < 3; ++i) {
@@ -555,7 +563,7 @@ class FdiSystem {
           }
         }
         if (params_.mmo_separation_cm > T(0)) ApplySeparation(i, &out.mmo[i]);
-        ApplyCConditions(i, u1_seen, in.h_cm[2], &out.mmo[i]);
+        ApplyDetectability(i, u1_seen, in.h_cm[2], &out.mmo[i]);
       }
     }
     out.alarm = confirmation_.Step(out.mmo, mmo_active_ && out.f_act, out.loop_lost);  // eq. (23)
@@ -656,7 +664,7 @@ class FdiSystem {
 
   // A valve stuck where the loop holds it is indistinguishable from a disturbance the loop
   // compensates until the command has left the frozen value (docs/fdi.md).
-  void ApplyCConditions(int i, T u1_seen, T h3_cm, MmoDecision<T>* d) const {
+  void ApplyDetectability(int i, T u1_seen, T h3_cm, MmoDecision<T>* d) const {
     const T move = u1_seen - frozen_u1_[i];
     const T control_error = onset_ref_cm_ - h3_cm;
     if (!(move >= params_.c_min_move_pct || -move >= params_.c_min_move_pct) ||
@@ -664,6 +672,14 @@ class FdiSystem {
           -control_error >= params_.c_min_control_error_cm)) {
       d->identified[kMmoModelC] = false;
       d->eta[kMmoModelC] = false;
+    }
+    if (params_.ab_min_move_pct > T(0) && !(u1_seen >= params_.ab_min_move_pct)) {
+      d->identified[kMmoModelA] = false;
+      d->eta[kMmoModelA] = false;
+    }
+    if (params_.ab_min_move_pct > T(0) && !(T(100) - u1_seen >= params_.ab_min_move_pct)) {
+      d->identified[kMmoModelB] = false;
+      d->eta[kMmoModelB] = false;
     }
   }
 
@@ -717,7 +733,8 @@ class FdiSystem {
     if (change > reach) change = static_cast<std::uint32_t>(reach);
     os_since_ = change;
     onset_ref_cm_ = ring_ref_[(ring_head_ + kRing - change) % kRing];
-    const T variance = T(0.5) * params_.one_step.noise_cm * params_.one_step.noise_cm;
+    // A reading's variance: half the one-sample window's (the detector's running estimate).
+    const T variance = T(0.5) * one_step_.variance();
     for (int i = 0; i < 3; ++i) {
       const int state = ObserverSlotState(params_.mmo_observer[i]);
       // The valve position at the change: the u1 of the interval before it.

@@ -9,15 +9,16 @@
 // e_X[k] = h[k] - h^_X[k|k-1], whose path since tau is the level's deviation from the path the
 // hypothesis predicts, step by step from the measurement (so with no free-run drift):
 //
+// clang-format off
 // | quantity | formula | member |
 // | --- | --- | --- |
 // | path (cm) | E_X(m) = sum_{j=1}^{m} (e_X[tau + j] - b), m = 1 ... M | - |
-// | anchor c, bias b | c: the mean path level over the samples before tau; b: the mean residual
-// there (cm/sample) | Start | | error (cm^2) | SSE_X = sum_m (E_X(m) - c)^2 | - | | error function
-// (cm) | f_X = sqrt(SSE_X / m), reported as eq. (20)'s f_X | MmoDecision::f | | free step G (cm^2)
-// | SSE_G = min_d sum_m (E_U(m) - c - d m)^2: any constant flow change (a drain or inflow) | - | |
-// log-likelihood ratio | L(Y : X) = (SSE_Y - SSE_X) / (2 sigma^2), sigma^2 the variance of a
-// reading | - |
+// | anchor c, bias b | c: the mean path level over the samples before tau; b: the mean residual there (cm/sample) | Start |
+// | error (cm^2) | SSE_X = sum_m (E_X(m) - c)^2 | - |
+// | error function (cm) | f_X = sqrt(SSE_X / m), reported as eq. (20)'s f_X | MmoDecision::f |
+// | free step G (cm^2) | SSE_G = min_d sum_m (E_U(m) - c - d m)^2: any constant flow change (a drain or inflow) | - |
+// | log-likelihood ratio | L(Y : X) = (SSE_Y - SSE_X) / (2 sigma^2), sigma^2 the variance of a reading | - |
+// clang-format on
 //
 // Eq. (22): b_X = 1 when f_X > Gamma_X (X does not explain the level). Eq. (21) becomes a test
 // between the hypotheses: X in {A, B, C} is identified when b_X = 0, L(Y : X) >= separation_llr
