@@ -723,7 +723,7 @@ TEST(FdiCalibrationTest, TheCommittedVariantsAreFixedPointsOfTheCalibration) {
   EXPECT_EQ(seen, 3u);
 }
 
-// The one-step forms (docs/fdi.md, "Detection and identification at the noise limit"): the
+// The one-step forms (docs/fdi.md, "At the noise limit: the one-step forms"): the
 // calibration fits the one-step noise (the 0.05 cm sensor noise of two readings, sqrt(2) x 0.05,
 // plus a small model drift), sets the detection threshold from the stated false-alarm
 // probability alone, and the calibrated FDI detects and identifies each paper fault, sooner than

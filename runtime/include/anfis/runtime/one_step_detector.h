@@ -1,6 +1,6 @@
 // Actuator fault detection on one-step residuals: a windowed change detector on the level of
 // tank 1, bounded by the sensor noise rather than by the observers' free-run bias (docs/fdi.md,
-// "Detection at the noise limit"; a departure from eq. (19), selected by
+// "At the noise limit: the one-step forms"; a departure from eq. (19), selected by
 // "actuator_detection": {"function": "one_step"}).
 //
 // Why one-step. A free-run estimate x^ (eqs. (10)-(15) fed its own output) drifts from the level

@@ -1,6 +1,6 @@
 // Multiple-model identification on one-step residuals: the MMOs of eqs. (20)-(22) with one-step
 // (series-parallel) predictions instead of free-run copies (a departure selected by
-// "mmo": {"form": "one_step"}; docs/fdi.md, "Identification at the noise limit").
+// "mmo": {"form": "one_step"}; docs/fdi.md, "At the noise limit: the one-step forms").
 //
 // After a change detected at sample tau (the one-step detector's change time), MMO i's observer
 // predicts its state's level one step ahead under each hypothesis X of eq. (20): A (u1 = 0 %), B
