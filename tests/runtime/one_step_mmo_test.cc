@@ -1,6 +1,6 @@
 // The one-step multiple-model identification (runtime/one_step_mmo.h): paths, errors and the
-// tests between the hypotheses by hand, the free-step (disturbance) test, the horizon, and
-// non-finite and huge residuals, for float and double.
+// tests between the hypotheses by hand, the free-step (disturbance) test and its bound, the
+// horizon, and non-finite and huge residuals, for float and double.
 #include "anfis/runtime/one_step_mmo.h"
 
 #include <gtest/gtest.h>
@@ -33,7 +33,7 @@ TYPED_TEST(OneStepMmoTest, PathsAndErrorsByHand) {
   // Paths: A 0, 0; B 1, 2; C 2, 4; U 3, 6; errors about the anchor 0.5.
   EXPECT_NEAR(m.deviation(kMmoModelA), -0.5, 1e-6);
   EXPECT_NEAR(m.deviation(kMmoModelU), 5.5, 1e-5);
-  const OneStepMmoConfig<T> c{T(16), T(0), 10};
+  const OneStepMmoConfig<T> c{T(16), T(0), T(0), 10};
   const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), c);
   ASSERT_TRUE(d.valid);
   EXPECT_NEAR(d.f[kMmoModelA], 0.5, 1e-6);                             // sqrt((0.25 + 0.25) / 2)
@@ -57,11 +57,11 @@ TYPED_TEST(OneStepMmoTest, CloseHypothesesStayUndecided) {
     const T r[kMmoNumModels] = {T(0), T(5), T(0.02), T(5)};
     m.Add(r, 100);
   }
-  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(0), 100});
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100});
   EXPECT_FALSE(d.identified[kMmoModelA]);
   EXPECT_FALSE(d.identified[kMmoModelC]);
   // With a separation of 1 the evidence suffices.
-  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(1), T(0), 100}).identified[kMmoModelA]);
+  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(1), T(0), T(0), 100}).identified[kMmoModelA]);
 }
 
 TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) {
@@ -74,8 +74,35 @@ TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) 
     const T r[kMmoNumModels] = {T(0), T(3), T(2), T(0.1)};
     m.Add(r, 100);
   }
-  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(0), 100}).identified[kMmoModelA]);
-  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), 100}).identified[kMmoModelA]);
+  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0), 100}).identified[kMmoModelA]);
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0), 100}).identified[kMmoModelA]);
+}
+
+// With the free step bounded by d_max, a step larger than any disturbance is a valve fault by
+// its size: U's residual is a constant 0.1 cm per sample and A matches it. Unbounded (or bounded
+// above 0.1) G fits it as well as A does; bounded at 0.04 G leaves 0.06 m per sample, which
+// after 10 samples is a log-likelihood ratio of 0.0036 x 385 / 0.005 = 277.
+TYPED_TEST(OneStepMmoTest, ABoundedFreeStepTellsAValveByTheSizeOfItsStep) {
+  using T = TypeParam;
+  OneStepMmo<T> m;
+  m.Start(T(0), T(0), T(0.0025));
+  for (int k = 0; k < 10; ++k) {
+    const T r[kMmoNumModels] = {T(0), T(3), T(2), T(0.1)};
+    m.Add(r, 100);
+  }
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0), 100}).identified[kMmoModelA]);
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.2), 100}).identified[kMmoModelA]);
+  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100}).identified[kMmoModelA]);
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(300), T(0.04), 100}).identified[kMmoModelA]);
+  // A step within the bound stays a disturbance: U's residual 0.03 cm per sample, A's 0.
+  OneStepMmo<T> small;
+  small.Start(T(0), T(0), T(0.0025));
+  for (int k = 0; k < 40; ++k) {
+    const T r[kMmoNumModels] = {T(0), T(3), T(2), T(0.03)};
+    small.Add(r, 100);
+  }
+  EXPECT_TRUE(small.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0.04), 100}).identified[kMmoModelA]);
+  EXPECT_FALSE(small.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100}).identified[kMmoModelA]);
 }
 
 TYPED_TEST(OneStepMmoTest, TheHorizonEndsThePath) {
@@ -97,12 +124,12 @@ TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
   const T skipped[kMmoNumModels] = {nan, T(0), T(0), T(0)};
   m.Add(skipped, 100);
   EXPECT_EQ(m.samples(), 0u);
-  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(16), T(0), 100}).valid);  // no sample yet
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100}).valid);  // no sample yet
   for (int k = 0; k < 600; ++k) {
     const T r[kMmoNumModels] = {huge, -huge, huge / T(3), T(1e30)};
     m.Add(r, kOneStepMmoMaxHorizon);
   }
-  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(16), 600});
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(16), T(0), 600});
   ASSERT_TRUE(d.valid);
   for (int x = 0; x < kMmoNumModels; ++x) {
     EXPECT_TRUE(std::isfinite(static_cast<double>(d.f[x]))) << x;
@@ -115,7 +142,7 @@ TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
     const T r[kMmoNumModels] = {T(0), T(1), T(1), T(1)};
     far.Add(r, kOneStepMmoMaxHorizon);
   }
-  const MmoDecision<T> e = far.Decide(Gamma<T>(T(1)), {T(16), T(16), 600});
+  const MmoDecision<T> e = far.Decide(Gamma<T>(T(1)), {T(16), T(16), T(0), 600});
   for (int x = 0; x < kMmoNumModels; ++x) {
     EXPECT_TRUE(std::isfinite(static_cast<double>(e.f[x]))) << x;
   }
@@ -124,7 +151,7 @@ TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
   bad_variance.Add(skipped, 10);
   const T ok[kMmoNumModels] = {T(0), T(1), T(1), T(1)};
   bad_variance.Add(ok, 10);
-  EXPECT_FALSE(bad_variance.Decide(Gamma<T>(T(1)), {T(16), T(0), 10}).valid);
+  EXPECT_FALSE(bad_variance.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 10}).valid);
 }
 
 }  // namespace

@@ -16,7 +16,7 @@
 // | anchor c, bias b | c: the mean path level over the samples before tau; b: the mean residual there (cm/sample) | Start |
 // | error (cm^2) | SSE_X = sum_m (E_X(m) - c)^2 | - |
 // | error function (cm) | f_X = sqrt(SSE_X / m), reported as eq. (20)'s f_X | MmoDecision::f |
-// | free step G (cm^2) | SSE_G = min_d sum_m (E_U(m) - c - d m)^2: any constant flow change (a drain or inflow) | - |
+// | free step G (cm^2) | SSE_G = min_{|d| <= d_max} sum_m (E_U(m) - c - d m)^2: a constant flow change (a drain or inflow) of at most d_max | - |
 // | log-likelihood ratio | L(Y : X) = (SSE_Y - SSE_X) / (2 sigma^2), sigma^2 the variance of a reading | - |
 // clang-format on
 //
@@ -26,7 +26,12 @@
 // disturbance of the same size in tank 1 give the same levels until the loop moves u1 (under the
 // fault the valve does not follow; under the disturbance it does), so disturbance_llr trades
 // identification delay for false alarms in such coincidences: 0 identifies as soon as the valve
-// hypotheses are told apart, > 0 waits for the loop's reaction to tell X from a free step. Every
+// hypotheses are told apart, > 0 waits for the loop's reaction to tell X from a free step. The
+// free step's size d (a level rate, cm per sample) may be bounded by disturbance_max_cm: the
+// largest drain or inflow the rig's tank 1 can see. A stuck valve whose flow change exceeds it
+// is then told from any disturbance by its size alone, within a few samples, and a saturated
+// loop (after a valve stuck at maximum the command soon sits at 0 %) no longer hides it; a
+// disturbance within it is still explained by G. 0 leaves d free. Every
 // threshold is in units the noise defines (anfis calibrate: separation_llr = ln(1 / p) for the
 // stated false-alarm probability p), Gamma as in eq. (22) from the calibration's fault runs.
 //
@@ -51,6 +56,7 @@ template <typename T>
 struct OneStepMmoConfig {
   T separation_llr;               // L(Y : X) every other hypothesis needs, >= 0
   T disturbance_llr;              // L(G : X) the free step needs, >= 0 (0 = no such test)
+  T disturbance_max_cm;           // d_max: |d| of G, cm per sample, >= 0 (0 = unbounded)
   std::uint32_t horizon_samples;  // M, 1 ... kOneStepMmoMaxHorizon
 };
 
@@ -101,14 +107,15 @@ class OneStepMmo {
     MmoDecision<T> d{};
     const T g[kMmoNumModels] = {gamma.gamma_a, gamma.gamma_b, gamma.gamma_c, gamma.gamma_u};
     d.valid = samples_ > 0 && IsFinite(variance_) && variance_ > T(0) &&
-              IsFinite(c.separation_llr) && IsFinite(c.disturbance_llr);
+              IsFinite(c.separation_llr) && IsFinite(c.disturbance_llr) &&
+              IsFinite(c.disturbance_max_cm);
     for (int x = 0; x < kMmoNumModels; ++x) {
       d.f[x] = samples_ > 0 ? std::sqrt(sse_[x] / static_cast<T>(samples_)) : T(0);
       d.b[x] = !(d.f[x] <= g[x]);
     }
     if (!d.valid) return d;
     const T two_var = T(2) * variance_;
-    const T sse_g = sum_mm_ > T(0) ? sse_[kMmoModelU] - sum_m_u_ * sum_m_u_ / sum_mm_ : T(0);
+    const T sse_g = FreeStepError(c.disturbance_max_cm);
     for (int x = kMmoModelA; x <= kMmoModelC; ++x) {
       bool out = !d.b[x];
       for (int y = 0; y < kMmoNumModels && out; ++y) {
@@ -122,6 +129,16 @@ class OneStepMmo {
   }
 
  private:
+  // SSE_G: U's path less the best d m with |d| <= d_max (d_max <= 0: unbounded).
+  T FreeStepError(T d_max) const {
+    if (!(sum_mm_ > T(0))) return sse_[kMmoModelU];
+    if (!(d_max > T(0))) return sse_[kMmoModelU] - sum_m_u_ * sum_m_u_ / sum_mm_;
+    T d = sum_m_u_ / sum_mm_;
+    d = d > d_max ? d_max : (d < -d_max ? -d_max : d);
+    const T sse = sse_[kMmoModelU] - T(2) * d * sum_m_u_ + d * d * sum_mm_;
+    return sse > T(0) ? sse : T(0);
+  }
+
   static T Limit(T v) {
     const T limit = static_cast<T>(kOneStepMmoPathLimitCm);
     if (!IsFinite(v)) return T(0);
