@@ -71,6 +71,30 @@ std::string SpecErrorWhere(const std::string& observers_json, std::string* what 
 
 // --- Specs.
 
+// models/predictors.json (docs/fdi.md, "What the observers get wrong as one-step predictors"):
+// x12 and x13 with the regressors anfis search chose for the default observers, u1 (and only u1)
+// outside the premises, trained series-parallel only.
+TEST(ObserverSpec, ThePredictorSpecFollowsTheChosenStructures) {
+  const ObserverSpecSet predictors = LoadObserverSpec("models/predictors.json");
+  const ObserverSpecSet chosen = LoadObserverSpec("models/observers/spec.json");
+  ASSERT_EQ(predictors.observers.size(), 2u);
+  for (const ObserverSpec& p : predictors.observers) {
+    SCOPED_TRACE(p.name);
+    const int c = chosen.IndexOf(p.name);
+    ASSERT_GE(c, 0);
+    const ObserverSpec& o = chosen.observers[static_cast<size_t>(c)];
+    EXPECT_EQ(p.output, "h1_cm");
+    ASSERT_EQ(p.regressors.size(), o.regressors.size());
+    for (size_t i = 0; i < p.regressors.size(); ++i) {
+      EXPECT_EQ(p.regressors[i].signal, o.regressors[i].signal);
+      EXPECT_EQ(p.regressors[i].lag, o.regressors[i].lag);
+      EXPECT_EQ(p.regressors[i].premise, p.regressors[i].signal != "u1_pct");
+    }
+    EXPECT_EQ(p.training.value("output_error", true), false);
+    EXPECT_EQ(p.training.value("radius", 0.0), o.training.value("radius", -1.0));
+  }
+}
+
 TEST(ObserverSpec, DefaultSpecHasTheSixObserversOnTheirOwnSensor) {
   const ObserverSpecSet set = LoadObserverSpec("models/observers.json");
   ASSERT_EQ(set.observers.size(), 6u);
