@@ -21,6 +21,19 @@ MmoThresholds<T> Gamma(T g) {
   return {g, g, g, g};
 }
 
+// Paths over `samples` samples in which A's residual is 0, B's 3, C's 2 and U's a constant
+// `u_residual` cm per sample (a free step of that size fits U exactly).
+template <typename T>
+OneStepMmo<T> ConstantStepPaths(T u_residual, int samples) {
+  OneStepMmo<T> m;
+  m.Start(T(0), T(0), T(0.0025));
+  for (int k = 0; k < samples; ++k) {
+    const T r[kMmoNumModels] = {T(0), T(3), T(2), u_residual};
+    m.Add(r, 100);
+  }
+  return m;
+}
+
 TYPED_TEST(OneStepMmoTest, PathsAndErrorsByHand) {
   using T = TypeParam;
   OneStepMmo<T> m;
@@ -68,12 +81,7 @@ TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) 
   using T = TypeParam;
   // U's residual is a constant 0.1 cm per sample (a free step fits it exactly); A's is 0: A
   // explains the path, but no better than the free step.
-  OneStepMmo<T> m;
-  m.Start(T(0), T(0), T(0.0025));
-  for (int k = 0; k < 10; ++k) {
-    const T r[kMmoNumModels] = {T(0), T(3), T(2), T(0.1)};
-    m.Add(r, 100);
-  }
+  const OneStepMmo<T> m = ConstantStepPaths(T(0.1), 10);
   EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0), 100}).identified[kMmoModelA]);
   EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0), 100}).identified[kMmoModelA]);
 }
@@ -84,23 +92,13 @@ TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) 
 // after 10 samples is a log-likelihood ratio of 0.0036 x 385 / 0.005 = 277.
 TYPED_TEST(OneStepMmoTest, ABoundedFreeStepTellsAValveByTheSizeOfItsStep) {
   using T = TypeParam;
-  OneStepMmo<T> m;
-  m.Start(T(0), T(0), T(0.0025));
-  for (int k = 0; k < 10; ++k) {
-    const T r[kMmoNumModels] = {T(0), T(3), T(2), T(0.1)};
-    m.Add(r, 100);
-  }
+  const OneStepMmo<T> m = ConstantStepPaths(T(0.1), 10);
   EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0), 100}).identified[kMmoModelA]);
   EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.2), 100}).identified[kMmoModelA]);
   EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100}).identified[kMmoModelA]);
   EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(300), T(0.04), 100}).identified[kMmoModelA]);
   // A step within the bound stays a disturbance: U's residual 0.03 cm per sample, A's 0.
-  OneStepMmo<T> small;
-  small.Start(T(0), T(0), T(0.0025));
-  for (int k = 0; k < 40; ++k) {
-    const T r[kMmoNumModels] = {T(0), T(3), T(2), T(0.03)};
-    small.Add(r, 100);
-  }
+  const OneStepMmo<T> small = ConstantStepPaths(T(0.03), 40);
   EXPECT_TRUE(small.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0.04), 100}).identified[kMmoModelA]);
   EXPECT_FALSE(small.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100}).identified[kMmoModelA]);
 }

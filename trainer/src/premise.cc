@@ -281,8 +281,7 @@ std::vector<size_t> PremiseSlots(const AnfisModel& model) {
       }
     }
   }
-  std::sort(slots.begin(), slots.end());  // the layout's order, whatever the partition
-  return slots;
+  return slots;  // ascending: input i's MFs are MfIndex(i, 0) ... in both partitions
 }
 
 std::vector<double> GetPremiseParameters(const AnfisModel& model) {

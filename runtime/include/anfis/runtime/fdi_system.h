@@ -663,24 +663,25 @@ class FdiSystem {
   }
 
   // A valve stuck where the loop holds it is indistinguishable from a disturbance the loop
-  // compensates until the command has left the frozen value (docs/fdi.md).
+  // compensates until the command has left the frozen value, and a valve stuck closed or open
+  // from a healthy one at a command near that end (docs/fdi.md).
   void ApplyDetectability(int i, T u1_seen, T h3_cm, MmoDecision<T>* d) const {
     const T move = u1_seen - frozen_u1_[i];
     const T control_error = onset_ref_cm_ - h3_cm;
     if (!(move >= params_.c_min_move_pct || -move >= params_.c_min_move_pct) ||
         !(control_error >= params_.c_min_control_error_cm ||
           -control_error >= params_.c_min_control_error_cm)) {
-      d->identified[kMmoModelC] = false;
-      d->eta[kMmoModelC] = false;
+      RuleOut(kMmoModelC, d);
     }
-    if (params_.ab_min_move_pct > T(0) && !(u1_seen >= params_.ab_min_move_pct)) {
-      d->identified[kMmoModelA] = false;
-      d->eta[kMmoModelA] = false;
+    const T ab = params_.ab_min_move_pct;
+    if (ab > T(0)) {
+      if (!(u1_seen >= ab)) RuleOut(kMmoModelA, d);
+      if (!(T(100) - u1_seen >= ab)) RuleOut(kMmoModelB, d);
     }
-    if (params_.ab_min_move_pct > T(0) && !(T(100) - u1_seen >= params_.ab_min_move_pct)) {
-      d->identified[kMmoModelB] = false;
-      d->eta[kMmoModelB] = false;
-    }
+  }
+  static void RuleOut(int model, MmoDecision<T>* d) {
+    d->identified[model] = false;
+    d->eta[model] = false;
   }
 
   // The one-step detector's change time of the last sample, at least one sample back.
