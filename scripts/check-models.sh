@@ -18,7 +18,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$tmp/models"
 cp -r data scripts "$tmp/"
-cp models/observers.json "$tmp/models/"
+cp models/observers.json models/predictors.json "$tmp/models/"
 start=$(date +%s)
 (cd "$tmp" && CI=true scripts/make-models.sh "$anfis" models/observers > "$tmp/log.txt" 2>&1) || {
   tail -20 "$tmp/log.txt" >&2
@@ -35,6 +35,20 @@ for f in models/observers/spec.json models/observers/x*.json; do
   if ! cmp -s "$f" "$tmp/$f"; then
     echo "check-models: $f differs from what 'make models' writes" >&2
     differ=$((differ + 1))
+  fi
+done
+# The one-step predictors carry their own processor kind (they may be retrained alone, on another
+# machine than the observers): compared byte for byte on that kind, else only reported.
+one_step_on=$(grep -v '^#' models/observers/one-step/platform.txt 2> /dev/null | head -n 1 || true)
+for f in models/observers/one-step/x*.json; do
+  if cmp -s "$f" "$tmp/$f"; then
+    count=$((count + 1))
+  elif [ "$here" = "$one_step_on" ]; then
+    echo "check-models: FAILED: $f differs from what 'make models' writes on the processor kind" \
+      "it was trained on ($here)" >&2
+    status=1
+  else
+    echo "check-models: $f differs (trained on '$one_step_on', this machine is '$here')"
   fi
 done
 seconds=$(($(date +%s) - start))

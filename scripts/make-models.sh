@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Retrains the committed default observers in models/observers/ (or in the folder given as $2)
 # from the committed logs in data/: the structure search (anfis search, NLopt) on the training
-# and validation logs, then the final training of the chosen structures, then the free-run
-# evaluation on the held-out logs. The models are byte-identical on every run (the reports also
+# and validation logs, then the final training of the chosen structures and of the one-step
+# predictors (one-step/), then the free-run evaluation on the held-out logs. The models are byte-identical on every run (the reports also
 # hold wall times).
 set -euo pipefail
 anfis=${1:?usage: make-models.sh <anfis binary> [out dir]}
@@ -26,6 +26,13 @@ heldout=(data/openloop-test-seed201.csv data/closedloop-no-fault.csv
   --out "$out" "${quiet[@]}"
 "$anfis" train --config "$out/spec.json" --log "${train[@]}" --check "${check[@]}" \
   --out "$out" "${quiet[@]}"
+# The one-step predictors of x12 and x13 (models/predictors.json: the chosen structures trained
+# series-parallel with u1 outside the premises), read by FDI configurations that name them
+# (docs/fdi.md, "One-step predictors"), with the processor kind they were trained on.
+mkdir -p "$out/one-step"
+cp "$out/platform.txt" "$out/one-step/platform.txt"
+"$anfis" train --config models/predictors.json --log "${train[@]}" --check "${check[@]}" \
+  --out "$out/one-step" "${quiet[@]}"
 # Pictures (gnuplot): the MFs of every observer over the training range (the paper's Figs. 7-8)
 # and its free run against the true level on the held-out open-loop log and a held-out fault.
 if command -v gnuplot > /dev/null; then

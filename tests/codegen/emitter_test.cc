@@ -300,6 +300,39 @@ TEST_F(EmitterTest, ChangedModelOrConfigurationChangesTheHash) {
   EXPECT_NE(renamed.files[0].contents.find("namespace fw::fdi {"), std::string::npos);
 }
 
+// A configuration naming one-step predictors emits their tables beside the observers' and points
+// FdiTables::predictors at them; the predictors are inputs of the hash; a missing one is an error.
+TEST_F(EmitterTest, OneStepPredictorsAreEmittedAndHashed) {
+  const FdiConfig variant = LoadFdiConfig("models/fdi-variants/one-step-robust-predictors.json");
+  const EmitSummary with = EmitFdi(set_, variant);
+  const std::string& h = FileText(with, "fdi_tables.h");
+  EXPECT_NE(h.find("ObserverTable<Scalar> kX12OneStep = {"), std::string::npos);
+  EXPECT_NE(h.find("ObserverTable<Scalar> kX13OneStep = {"), std::string::npos);
+  EXPECT_EQ(h.find("kX23OneStep"), std::string::npos);
+  EXPECT_NE(h.find("{&kX12OneStep, &kX13OneStep, nullptr, nullptr, nullptr, nullptr}};"),
+            std::string::npos);
+  FdiConfig none = variant;
+  none.one_step_predictors.clear();
+  const EmitSummary without = EmitFdi(set_, none);
+  EXPECT_EQ(FileText(without, "fdi_tables.h").find("kX12OneStep"), std::string::npos);
+  EXPECT_NE(with.input_hash, without.input_hash);
+  EXPECT_GT(with.table_bytes, without.table_bytes);
+  // Another predictor model, same configuration: another hash.
+  FdiObserverSet other = LoadSet(variant);
+  AnfisModel changed = set_.model(6 + runtime::kX12);
+  changed.mutable_consequents()[0] = std::nextafter(changed.mutable_consequents()[0], 1e300);
+  other.AddPredictor(runtime::kX12, std::move(changed), "memory/x12", variant.sample_time_s,
+                     variant.band_min_cm, variant.band_max_cm);
+  EXPECT_NE(EmitFdi(other, variant).input_hash, with.input_hash);
+  // Observers without predictors (FromModels) under the variant: refused at the pointer.
+  try {
+    (void)EmitFdi(FromModels(CopyModels(set_), variant), variant);
+    ADD_FAILURE() << "emitted without the predictors";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/one_step_predictors/0"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(EmitterTest, EveryDoubleLiteralIsTheJsonValueBitForBit) {
   const std::string text = FileText(EmitFdi(set_, config_), "fdi_tables.h");
   std::size_t compared = 0;

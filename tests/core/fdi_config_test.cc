@@ -155,6 +155,18 @@ TEST(FdiConfigTest, NonDefaultConfigRoundTrips) {
   EXPECT_NE(text, DumpJson(FdiConfigJson(LoadFdiConfig(kCommitted))));
 }
 
+// The variant that names one-step predictors keeps them through a round trip, byte for byte.
+TEST(FdiConfigTest, OneStepPredictorsRoundTrip) {
+  const char* path = "models/fdi-variants/one-step-robust-predictors.json";
+  const FdiConfig c = LoadFdiConfig(path);
+  EXPECT_EQ(c.one_step_predictors, (std::vector<int>{runtime::kX12, runtime::kX13}));
+  const std::string text = DumpJson(FdiConfigJson(c));
+  EXPECT_EQ(text, ReadFile(path));
+  EXPECT_EQ(ParseFdiConfig(text, "back.json").one_step_predictors, c.one_step_predictors);
+  // Not written when empty: the committed configuration has no such key.
+  EXPECT_EQ(ReadFile(kCommitted).find("one_step_predictors"), std::string::npos);
+}
+
 TEST(FdiConfigTest, SaveWritesTheCanonicalForm) {
   const fs::path dir =
       fs::temp_directory_path() / ("anfis_fdi_config_test_" + std::to_string(::getpid()));
@@ -288,6 +300,27 @@ TEST(FdiConfigTest, BadInputNamesTheJsonPointer) {
        "/actuator_detection/onset_fraction", "outside"},
       {"calibration not an object", [](ordered_json* j) { (*j)["calibration"] = 3; },
        "/calibration", "object"},
+      {"one-step predictors without a one-step form",
+       [](ordered_json* j) { (*j)["one_step_predictors"] = {"x12"}; }, "/one_step_predictors",
+       "one-step forms only"},
+      {"unknown one-step predictor",
+       [](ordered_json* j) {
+         (*j)["actuator_detection"]["function"] = "one_step";
+         (*j)["one_step_predictors"] = {"x12", "x33"};
+       },
+       "/one_step_predictors/1", "x33"},
+      {"one-step predictors out of order",
+       [](ordered_json* j) {
+         (*j)["mmo"]["form"] = "one_step";
+         (*j)["one_step_predictors"] = {"x13", "x12"};
+       },
+       "/one_step_predictors/1", "once, in the order"},
+      {"one-step predictors not a list",
+       [](ordered_json* j) {
+         (*j)["mmo"]["form"] = "one_step";
+         (*j)["one_step_predictors"] = "x12";
+       },
+       "/one_step_predictors", "array"},
   };
   for (const BadCase& c : cases) ExpectRejected(c);
 }

@@ -31,6 +31,9 @@ anfis_add_test(runtime_fdi_logic_test SOURCES fdi_logic_test.cc DEPS anfis_runti
 # zero, f_U modes, the MMO rewind, re-arming, finite outputs and zero heap use.
 anfis_add_test(runtime_fdi_system_test SOURCES fdi_system_test.cc
   DEPS anfis_runtime anfis_core anfis_validation anfis_test_heap)
+# One-step predictors in the FDI (FdiTables::predictors) and the host side that loads them.
+anfis_add_test(runtime_fdi_predictors_test SOURCES fdi_predictors_test.cc
+  DEPS anfis_runtime anfis_core)
 
 # Each header built the way firmware builds it, with explicit float and double instantiations.
 anfis_add_freestanding_check(runtime_sugeno_freestanding_check freestanding/sugeno_check.cc)

@@ -720,7 +720,7 @@ TEST(FdiCalibrationTest, TheCommittedVariantsAreFixedPointsOfTheCalibration) {
     EXPECT_EQ(DumpJson(FdiConfigJson(cal.config)), ReadFile(e.path().string()))
         << "stale: run anfis calibrate --fdi " << e.path().string();
   }
-  EXPECT_EQ(seen, 3u);
+  EXPECT_EQ(seen, 4u);
 }
 
 // The one-step forms (docs/fdi.md, "At the noise limit: the one-step forms"): the

@@ -1,12 +1,14 @@
 #include "anfis/validation/campaign_results.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
 #include "anfis/core/fdi/fdi_config.h"
+#include "anfis/core/fdi/fdi_observers.h"
 #include "anfis/core/util/atomic_file.h"
 #include "anfis/core/util/error.h"
 #include "anfis/validation/campaign_spec.h"
@@ -314,6 +316,13 @@ std::string ModelsFingerprint(const std::string& models_dir) {
   for (const std::string& name : FdiObserverNames()) {
     const std::string bytes = ReadFile(models_dir + "/" + name + ".json");
     all += name + ":" + std::to_string(bytes.size()) + ":" + bytes;
+  }
+  // The one-step predictors (FdiObserverSet), when present: a new one changes the fingerprint.
+  for (const std::string& name : FdiObserverNames()) {
+    const std::string path = models_dir + "/" + kOneStepPredictorDir + "/" + name + ".json";
+    if (!std::filesystem::exists(path)) continue;
+    const std::string bytes = ReadFile(path);
+    all += "one-step/" + name + ":" + std::to_string(bytes.size()) + ":" + bytes;
   }
   return Fingerprint(all);
 }

@@ -25,8 +25,8 @@ using runtime::kFdiParamFields;
 constexpr long long kMaxCount = 0xffffffffLL;  // persistence and hold-off counters are 32-bit
 
 // Keys of the root that are not FDI parameters (runtime::FdiParameters) but the host's.
-const char* const kHostKeys[] = {"schema", "description", "sample_time_s", "band_cm",
-                                 "calibration"};
+const char* const kHostKeys[] = {"schema",  "description", "sample_time_s",
+                                 "band_cm", "calibration", "one_step_predictors"};
 
 // The parts of a field's JSON pointer ("/mmo/thresholds_cm/#/a" -> mmo, thresholds_cm, #, a).
 std::vector<std::string> PathTokens(const char* path) {
@@ -237,6 +237,23 @@ FdiConfig ParseFdiConfig(const std::string& text, const std::string& source) {
       runtime::CheckFdiParameters(p, static_cast<std::size_t>(kFdiMaxRewindSamples));
   if (!check.ok()) Refuse(root, p, check);
 
+  if (root.Has("one_step_predictors")) {
+    const JsonCursor list = root["one_step_predictors"];
+    if (p.detection != runtime::DetectionFunction::kOneStep &&
+        p.mmo_form != runtime::MmoForm::kOneStep) {
+      list.Fail(
+          "one-step predictors serve the one-step forms only (/actuator_detection/function "
+          "or /mmo/form \"one_step\")");
+    }
+    for (size_t k = 0; k < list.Size(); ++k) {
+      const int slot = FdiObserverSlot(list[k].Choice(
+          std::vector<std::string>(FdiObserverNames().begin(), FdiObserverNames().end())));
+      if (!out.one_step_predictors.empty() && slot <= out.one_step_predictors.back()) {
+        list[k].Fail("list each observer once, in the order x12, x13, x21, x23, x31, x32");
+      }
+      out.one_step_predictors.push_back(slot);
+    }
+  }
   if (root.Has("calibration")) {
     root["calibration"].RequireObject();
     out.calibration = root["calibration"].raw();
@@ -253,6 +270,12 @@ ordered_json FdiConfigJson(const FdiConfig& c) {
   j["description"] = c.description;
   j["sample_time_s"] = c.sample_time_s;
   j["band_cm"] = {c.band_min_cm, c.band_max_cm};
+  if (!c.one_step_predictors.empty()) {
+    ordered_json& list = j["one_step_predictors"] = ordered_json::array();
+    for (const int slot : c.one_step_predictors) {
+      list.push_back(FdiObserverNames()[static_cast<size_t>(slot)]);
+    }
+  }
   for (const FdiParamField& f : kFdiParamFields) {
     if (f.derived()) continue;  // written once, at its own key
     const std::vector<std::string> t = PathTokens(f.path);

@@ -1,6 +1,7 @@
 #include "anfis/core/fdi/fdi_observers.h"
 
 #include <cmath>
+#include <filesystem>
 #include <utility>
 
 #include "anfis/core/model/model_json.h"
@@ -69,7 +70,16 @@ FdiObserverSet FdiObserverSet::Load(const std::string& models_dir, double sample
     sources[s] = models_dir + "/" + FdiObserverNames()[s] + ".json";
     models[s] = LoadModel(sources[s]);
   }
-  return FromModels(std::move(models), sources, sample_time_s, band_min_cm, band_max_cm);
+  FdiObserverSet set =
+      FromModels(std::move(models), sources, sample_time_s, band_min_cm, band_max_cm);
+  set.predictor_dir_ = models_dir + "/" + kOneStepPredictorDir;
+  for (size_t s = 0; s < 6; ++s) {
+    const std::string path = set.predictor_dir_ + "/" + FdiObserverNames()[s] + ".json";
+    if (std::filesystem::exists(path)) {
+      set.AddPredictor(s, LoadModel(path), path, sample_time_s, band_min_cm, band_max_cm);
+    }
+  }
+  return set;
 }
 
 FdiObserverSet FdiObserverSet::FromModels(std::array<AnfisModel, 6> models,
@@ -78,90 +88,109 @@ FdiObserverSet FdiObserverSet::FromModels(std::array<AnfisModel, 6> models,
                                           double band_max_cm) {
   FdiObserverSet set;
   for (size_t s = 0; s < 6; ++s) {
-    const AnfisModel& m = models[s];
-    const std::string& src = sources[s];
-    m.Validate();
-    if (m.kind() != ModelKind::kObserver) throw Error(src + ": /kind", "must be \"observer\"");
-    const int state = runtime::ObserverSlotState(s);
-    const int sensor = runtime::ObserverSlotSensor(s);
-    if (m.output() != kLevelNames[state]) {
-      throw Error(src + ": /output", "observer " + FdiObserverNames()[s] + " must estimate " +
-                                         kLevelNames[state] + ", found \"" + m.output() + "\"");
-    }
-    if (std::fabs(m.sample_time_s() - sample_time_s) > 1e-9 * sample_time_s) {
-      throw Error(src + ": /sample_time_s", "is " + FormatFixedPrintf(m.sample_time_s(), 6) +
-                                                " s, the FDI runs at " +
-                                                FormatFixedPrintf(sample_time_s, 6) + " s");
-    }
-    CheckFits<HostFdiCapacity>(m, src);
-    auto regs = std::make_unique<std::vector<runtime::ObserverRegressorRef>>();
-    int sensor_read = -1;  // the level the model reads, 0-based
-    for (size_t i = 0; i < m.num_inputs(); ++i) {
-      const ModelInput& in = m.inputs()[i];
-      const std::string where = src + ": /inputs/" + std::to_string(i);
-      ObserverSignal signal;
-      if (!ObserverSignalOf(in.signal, &signal)) {
-        throw Error(where + "/signal", "\"" + in.signal +
-                                           "\" is not a signal of the FDI runtime (h1_cm, h2_cm, "
-                                           "h3_cm, u1_pct, u2_pct, self)");
-      }
-      const bool level = signal == ObserverSignal::kH1 || signal == ObserverSignal::kH2 ||
-                         signal == ObserverSignal::kH3;
-      if (level && static_cast<int>(signal) != sensor) {
-        throw Error(where + "/signal", "observer " + FdiObserverNames()[s] + " may read " +
-                                           kLevelNames[sensor] + " only, found " + in.signal);
-      }
-      if ((signal == ObserverSignal::kU1 || signal == ObserverSignal::kU2) && in.lag < 1) {
-        throw Error(where + "/lag", in.signal +
-                                        " with lag 0 is not causal in closed loop: the command "
-                                        "of sample k is computed from the estimate of sample k");
-      }
-      if (static_cast<size_t>(in.lag) > HostFdiCapacity::kMaxLag) {
-        throw Error(where + "/lag", "lag " + std::to_string(in.lag) +
-                                        " exceeds the FDI runtime's " +
-                                        std::to_string(HostFdiCapacity::kMaxLag));
-      }
-      if (level) sensor_read = static_cast<int>(signal);
-      regs->push_back({signal, static_cast<std::uint32_t>(in.lag)});
-    }
-    if (sensor_read < 0) {
-      throw Error(src + ": /inputs", "observer " + FdiObserverNames()[s] +
-                                         " reads no level: it "
-                                         "must read " +
-                                         kLevelNames[sensor] + " (its sensor)");
-    }
-    // The fast path's constants (runtime/sugeno_fast.h), or none: a bell MF, or a width or
-    // scale without a normal reciprocal, keeps the observer on SugenoEvaluate.
-    const runtime::SugenoView<double> view = models[s].View();
-    auto inverses =
-        std::make_unique<std::vector<double>>(view.num_inputs + runtime::SugenoNumMfs(view));
-    runtime::SugenoReciprocals<double> reciprocals{nullptr, nullptr};
-    if (runtime::ComputeSugenoReciprocals(view, inverses->data(),
-                                          inverses->data() + view.num_inputs)) {
-      reciprocals = {inverses->data(), inverses->data() + view.num_inputs};
-    } else {
-      inverses->clear();
-    }
-    set.models_[s] = std::make_unique<AnfisModel>(std::move(models[s]));
-    set.sources_[s] = src;
-    set.regressors_[s] = std::move(regs);
-    set.reciprocals_[s] = std::move(inverses);
-    // state and sensor 1-based (x_ij), from /output and the level read.
-    set.tables_[s] =
-        std::make_unique<runtime::ObserverTable<double>>(runtime::ObserverTable<double>{
-            set.models_[s]->View(), set.regressors_[s]->data(), band_min_cm, band_max_cm,
-            static_cast<std::uint8_t>(state + 1), static_cast<std::uint8_t>(sensor_read + 1),
-            reciprocals});
-    if (!runtime::ObserverTableFits<double, HostFdiCapacity>(*set.tables_[s])) {
-      throw Error(src, "the model does not fit the FDI runtime's observer table");
-    }
+    set.Add(s, s, std::move(models[s]), sources[s], sample_time_s, band_min_cm, band_max_cm);
   }
   return set;
+}
+
+void FdiObserverSet::AddPredictor(size_t slot, AnfisModel model, const std::string& source,
+                                  double sample_time_s, double band_min_cm, double band_max_cm) {
+  if (slot >= 6) throw Error(source, "no observer slot " + std::to_string(slot));
+  Add(6 + slot, slot, std::move(model), source, sample_time_s, band_min_cm, band_max_cm);
+}
+
+void FdiObserverSet::Add(size_t entry, size_t s, AnfisModel model, const std::string& src,
+                         double sample_time_s, double band_min_cm, double band_max_cm) {
+  const AnfisModel& m = model;
+  m.Validate();
+  if (m.kind() != ModelKind::kObserver) throw Error(src + ": /kind", "must be \"observer\"");
+  const int state = runtime::ObserverSlotState(s);
+  const int sensor = runtime::ObserverSlotSensor(s);
+  if (m.output() != kLevelNames[state]) {
+    throw Error(src + ": /output", "observer " + FdiObserverNames()[s] + " must estimate " +
+                                       kLevelNames[state] + ", found \"" + m.output() + "\"");
+  }
+  if (std::fabs(m.sample_time_s() - sample_time_s) > 1e-9 * sample_time_s) {
+    throw Error(src + ": /sample_time_s", "is " + FormatFixedPrintf(m.sample_time_s(), 6) +
+                                              " s, the FDI runs at " +
+                                              FormatFixedPrintf(sample_time_s, 6) + " s");
+  }
+  CheckFits<HostFdiCapacity>(m, src);
+  auto regs = std::make_unique<std::vector<runtime::ObserverRegressorRef>>();
+  int sensor_read = -1;  // the level the model reads, 0-based
+  for (size_t i = 0; i < m.num_inputs(); ++i) {
+    const ModelInput& in = m.inputs()[i];
+    const std::string where = src + ": /inputs/" + std::to_string(i);
+    ObserverSignal signal;
+    if (!ObserverSignalOf(in.signal, &signal)) {
+      throw Error(where + "/signal", "\"" + in.signal +
+                                         "\" is not a signal of the FDI runtime (h1_cm, h2_cm, "
+                                         "h3_cm, u1_pct, u2_pct, self)");
+    }
+    const bool level = signal == ObserverSignal::kH1 || signal == ObserverSignal::kH2 ||
+                       signal == ObserverSignal::kH3;
+    if (level && static_cast<int>(signal) != sensor) {
+      throw Error(where + "/signal", "observer " + FdiObserverNames()[s] + " may read " +
+                                         kLevelNames[sensor] + " only, found " + in.signal);
+    }
+    if ((signal == ObserverSignal::kU1 || signal == ObserverSignal::kU2) && in.lag < 1) {
+      throw Error(where + "/lag", in.signal +
+                                      " with lag 0 is not causal in closed loop: the command "
+                                      "of sample k is computed from the estimate of sample k");
+    }
+    if (static_cast<size_t>(in.lag) > HostFdiCapacity::kMaxLag) {
+      throw Error(where + "/lag", "lag " + std::to_string(in.lag) + " exceeds the FDI runtime's " +
+                                      std::to_string(HostFdiCapacity::kMaxLag));
+    }
+    if (level) sensor_read = static_cast<int>(signal);
+    regs->push_back({signal, static_cast<std::uint32_t>(in.lag)});
+  }
+  if (sensor_read < 0) {
+    throw Error(src + ": /inputs", "observer " + FdiObserverNames()[s] +
+                                       " reads no level: it "
+                                       "must read " +
+                                       kLevelNames[sensor] + " (its sensor)");
+  }
+  // The fast path's constants (runtime/sugeno_fast.h), or none: a bell MF, or a width or
+  // scale without a normal reciprocal, keeps the observer on SugenoEvaluate.
+  const runtime::SugenoView<double> view = model.View();
+  auto inverses =
+      std::make_unique<std::vector<double>>(view.num_inputs + runtime::SugenoNumMfs(view));
+  runtime::SugenoReciprocals<double> reciprocals{nullptr, nullptr};
+  if (runtime::ComputeSugenoReciprocals(view, inverses->data(),
+                                        inverses->data() + view.num_inputs)) {
+    reciprocals = {inverses->data(), inverses->data() + view.num_inputs};
+  } else {
+    inverses->clear();
+  }
+  models_[entry] = std::make_unique<AnfisModel>(std::move(model));
+  sources_[entry] = src;
+  regressors_[entry] = std::move(regs);
+  reciprocals_[entry] = std::move(inverses);
+  // state and sensor 1-based (x_ij), from /output and the level read.
+  tables_[entry] = std::make_unique<runtime::ObserverTable<double>>(
+      runtime::ObserverTable<double>{models_[entry]->View(), regressors_[entry]->data(),
+                                     band_min_cm, band_max_cm, static_cast<std::uint8_t>(state + 1),
+                                     static_cast<std::uint8_t>(sensor_read + 1), reciprocals});
+  if (!runtime::ObserverTableFits<double, HostFdiCapacity>(*tables_[entry])) {
+    throw Error(src, "the model does not fit the FDI runtime's observer table");
+  }
 }
 
 runtime::FdiTables<double> FdiObserverSet::Tables(const FdiConfig& config) const {
   runtime::FdiTables<double> t{};
   for (size_t s = 0; s < 6; ++s) t.observers[s] = tables_[s].get();
+  for (size_t k = 0; k < config.one_step_predictors.size(); ++k) {
+    const auto s = static_cast<size_t>(config.one_step_predictors[k]);
+    if (!has_predictor(s)) {
+      throw Error(config.source + ": /one_step_predictors/" + std::to_string(k),
+                  FdiObserverNames()[s] + " has no one-step predictor" +
+                      (predictor_dir_.empty() ? std::string()
+                                              : " (" + predictor_dir_ + "/" +
+                                                    FdiObserverNames()[s] + ".json not found)"));
+    }
+    t.predictors[s] = tables_[6 + s].get();
+  }
   t.params = config.params;
   return t;
 }

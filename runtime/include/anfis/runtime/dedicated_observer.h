@@ -134,6 +134,67 @@ bool ObserverTableFits(const ObserverTable<T>& table) {
   return IsFinite(table.band_min) && IsFinite(table.band_max) && table.band_min < table.band_max;
 }
 
+// The largest lag of `table`'s regressors.
+template <typename T>
+std::size_t ObserverMaxLag(const ObserverTable<T>& table) {
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < table.model.num_inputs; ++i) {
+    if (table.regressors[i].lag > m) m = table.regressors[i].lag;
+  }
+  return m;
+}
+
+// The one-step (series-parallel) prediction of sample k by `table`, on a history the caller
+// keeps: history[lag] points at the kNumObserverSignals signals of sample k - lag, lag = 0 ...
+// Capacity::kMaxLag, and every self regressor reads the measured signal `measured_self` (the level
+// the table estimates) at its lag instead of an estimate, so the prediction starts from the
+// measurement every sample and carries no free-run drift. The u1 regressors with lag 1 ...
+// u1_override_lags read u1_override instead (a multiple-model hypothesis since a change that many
+// samples back: 0 = none). A failed forward pass gives the newest measured `measured_self`
+// clamped to the band, or `fallback` when that is not finite (kHeld); outside the band the
+// prediction is clamped (kSaturated). `table` must satisfy ObserverTableFits<T, Capacity> (what
+// Bind checks): stateless, so one table serves the observer and a one-step predictor alike.
+template <typename T, typename Capacity>
+ObserverStatus ObserverPredict(const ObserverTable<T>& table,
+                               const T* const (&history)[Capacity::kMaxLag + 1],
+                               ObserverSignal measured_self, T u1_override,
+                               std::size_t u1_override_lags, T fallback, T* y) {
+  const auto m = static_cast<std::size_t>(measured_self);
+  if (m >= kNumObserverSignals) return ObserverStatus::kUnbound;
+  const SugenoView<T>& model = table.model;
+  T x[Capacity::kMaxInputs];
+  for (std::size_t i = 0; i < model.num_inputs; ++i) {
+    const ObserverRegressorRef& ref = table.regressors[i];
+    if (ref.signal == ObserverSignal::kU1 && ref.lag >= 1 && ref.lag <= u1_override_lags) {
+      x[i] = u1_override;
+      continue;
+    }
+    const std::size_t c =
+        ref.signal == ObserverSignal::kSelf ? m : static_cast<std::size_t>(ref.signal);
+    x[i] = history[ref.lag][c];  // lag <= kMaxLag (ObserverTableFits)
+  }
+  T workspace[ObserverWorkspaceSize<T, Capacity>()];
+  const T newest = history[0][m];
+  T out = newest;
+  const SugenoStatus forward =
+      table.reciprocals.inv_widths != nullptr
+          ? SugenoEvaluateFast(model, table.reciprocals, x, workspace, &out)
+          : SugenoEvaluate(model, x, workspace, &out);
+  const auto clamp = [&table](T v) {
+    return v < table.band_min ? table.band_min : (v > table.band_max ? table.band_max : v);
+  };
+  if (forward != SugenoStatus::kOk || !IsFinite(out)) {
+    *y = IsFinite(newest) ? clamp(newest) : fallback;
+    return ObserverStatus::kHeld;
+  }
+  if (out < table.band_min || out > table.band_max) {
+    *y = clamp(out);
+    return ObserverStatus::kSaturated;
+  }
+  *y = out;
+  return ObserverStatus::kOk;
+}
+
 template <typename T, typename Capacity>
 class DedicatedObserver {
  public:
@@ -155,14 +216,7 @@ class DedicatedObserver {
   }
   bool bound() const { return table_ != nullptr; }
   // The largest lag of the bound table's regressors (0 while unbound).
-  std::size_t max_lag() const {
-    std::size_t m = 0;
-    if (table_ == nullptr) return m;
-    for (std::size_t i = 0; i < table_->model.num_inputs; ++i) {
-      if (table_->regressors[i].lag > m) m = table_->regressors[i].lag;
-    }
-    return m;
-  }
+  std::size_t max_lag() const { return table_ == nullptr ? 0 : ObserverMaxLag(*table_); }
 
   // Appends one sample without evaluating; `estimate` (cm) is taken as the observer's output at it
   // (start-up from a sensor reading). It is clamped to the band; a non-finite one keeps the last
@@ -228,43 +282,14 @@ class DedicatedObserver {
     return PredictFrom(history, measured_self, T(0), 0, y);
   }
 
-  // The same prediction on a history the caller keeps: history[lag] points at the
-  // kNumObserverSignals signals of sample k - lag, lag = 0 ... kMaxLag (the FDI's ring of past
-  // samples). The u1 regressors with lag 1 ... u1_override_lags read u1_override instead (a
-  // multiple-model hypothesis since a change u1_override_lags samples back: 0 = none).
+  // The same prediction on a history the caller keeps (ObserverPredict; history[lag] points at
+  // the signals of sample k - lag, e.g. the FDI's ring of past samples): on a failed forward pass
+  // with a non-finite newest reading, *y is the last estimate. Unbound: kUnbound.
   ObserverStatus PredictFrom(const T* const (&history)[kHistory], ObserverSignal measured_self,
                              T u1_override, std::size_t u1_override_lags, T* y) const {
-    const auto m = static_cast<std::size_t>(measured_self);
-    if (table_ == nullptr || m >= kNumObserverSignals) return ObserverStatus::kUnbound;
-    const SugenoView<T>& model = table_->model;
-    T x[Capacity::kMaxInputs];
-    for (std::size_t i = 0; i < model.num_inputs; ++i) {
-      const ObserverRegressorRef& ref = table_->regressors[i];
-      if (ref.signal == ObserverSignal::kU1 && ref.lag >= 1 && ref.lag <= u1_override_lags) {
-        x[i] = u1_override;
-        continue;
-      }
-      const std::size_t c =
-          ref.signal == ObserverSignal::kSelf ? m : static_cast<std::size_t>(ref.signal);
-      x[i] = history[ref.lag][c];  // lag <= kMaxLag (Bind)
-    }
-    T workspace[ObserverWorkspaceSize<T, Capacity>()];
-    const T newest = history[0][m];
-    T out = newest;
-    const SugenoStatus forward =
-        table_->reciprocals.inv_widths != nullptr
-            ? SugenoEvaluateFast(model, table_->reciprocals, x, workspace, &out)
-            : SugenoEvaluate(model, x, workspace, &out);
-    if (forward != SugenoStatus::kOk || !IsFinite(out)) {
-      *y = IsFinite(newest) ? Clamp(newest) : estimate_;
-      return ObserverStatus::kHeld;
-    }
-    if (out < table_->band_min || out > table_->band_max) {
-      *y = Clamp(out);
-      return ObserverStatus::kSaturated;
-    }
-    *y = out;
-    return ObserverStatus::kOk;
+    if (table_ == nullptr) return ObserverStatus::kUnbound;
+    return ObserverPredict<T, Capacity>(*table_, history, measured_self, u1_override,
+                                        u1_override_lags, estimate_, y);
   }
 
   // Replaces a measured signal of the newest sample: the FDI (fdi_system.h) completes sample k-1

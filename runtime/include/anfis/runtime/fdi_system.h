@@ -56,8 +56,10 @@
 // MMOs start; MmoForm::kOneStep replaces the free-run copies by one-step predictions of each MMO's
 // observer under A, B, C and U since that change, tested as paths (one_step_mmo.h; at F_ACT at
 // most bias_samples + 4 x W predictions per MMO, bounded by the rewind), restarted when the
-// detector rises again after a quiet window. Neither runs (and the residual output is 0) unless
-// selected.
+// detector rises again after a quiet window. Both predict from the FDI's ring of past samples,
+// with each slot's one-step predictor where FdiTables::predictors gives one (a model trained for
+// one-step accuracy: docs/fdi.md) and the observer's own table otherwise. Neither runs (and the
+// residual output is 0) unless selected.
 //
 // Reconfiguration, eq. (24): when an actuator alarm is confirmed (and reconfiguration is enabled),
 // u1 stops (0 %), the interlock isolates CV1, and h3 passes to the u2 state feedback with integral
@@ -303,6 +305,10 @@ template <typename T>
 struct FdiTables {
   const ObserverTable<T>* observers[kNumObserverSlots];
   FdiParameters<T> params;
+  // Optional one-step predictors (docs/fdi.md, "One-step predictors"): where set, the one-step
+  // forms take slot s's one-step predictions from this table instead of the observer's (same x_ij,
+  // same rules as an observer table); nullptr: the observer's own.
+  const ObserverTable<T>* predictors[kNumObserverSlots] = {};
 };
 
 template <typename T>
@@ -408,6 +414,14 @@ class FdiSystem {
           !observers_[s].Bind(table)) {
         return FdiInitStatus::kBadObserver;
       }
+      const ObserverTable<T>* predictor = tables.predictors[s];
+      if (predictor != nullptr &&
+          (!ObserverFitsSlot(predictor, s) ||
+           !ObserverTableIsFor(*predictor, ObserverSlotState(s) + 1, ObserverSlotSensor(s) + 1) ||
+           !ObserverTableFits<T, Capacity>(*predictor))) {
+        return FdiInitStatus::kBadObserver;
+      }
+      predictors_[s] = predictor != nullptr ? predictor : table;
     }
     if (!ParametersValid(tables.params) || !LevelsFinite(h_cm) || !IsFinite(u1_pct) ||
         !IsFinite(u2_pct)) {
@@ -650,12 +664,16 @@ class FdiSystem {
   }
 
   // r = h1 - the mean of x12's and x13's one-step predictions of h1 (the two observers of tank 1's
-  // level; their free-run estimates are not used); 0 when a prediction fails.
+  // level, or their predictors; free-run estimates are not used); 0 when a prediction fails.
   T OneStepResidual(T h1_cm) const {
+    const T* h[kHistory];
+    HistoryAt(0, h);
     T p12 = T(0);
     T p13 = T(0);
-    const ObserverStatus s12 = observers_[kX12].PredictOneStep(ObserverSignal::kH1, &p12);
-    const ObserverStatus s13 = observers_[kX13].PredictOneStep(ObserverSignal::kH1, &p13);
+    const ObserverStatus s12 = ObserverPredict<T, Capacity>(
+        *predictors_[kX12], h, ObserverSignal::kH1, T(0), 0, observers_[kX12].estimate(), &p12);
+    const ObserverStatus s13 = ObserverPredict<T, Capacity>(
+        *predictors_[kX13], h, ObserverSignal::kH1, T(0), 0, observers_[kX13].estimate(), &p13);
     const bool ok = (s12 == ObserverStatus::kOk || s12 == ObserverStatus::kSaturated) &&
                     (s13 == ObserverStatus::kOk || s13 == ObserverStatus::kSaturated);
     const T r = ok && IsFinite(h1_cm) ? h1_cm - T(0.5) * (p12 + p13) : T(0);
@@ -711,8 +729,9 @@ class FdiSystem {
     const std::uint8_t slot = params_.mmo_observer[i];
     const auto state = static_cast<ObserverSignal>(ObserverSlotState(slot));
     T y = T(0);
-    observers_[slot].PredictFrom(h, state, MmoInput(i, m, T(0)),
-                                 m == kMmoModelU ? std::size_t{0} : since, &y);
+    ObserverPredict<T, Capacity>(*predictors_[slot], h, state, MmoInput(i, m, T(0)),
+                                 m == kMmoModelU ? std::size_t{0} : since,
+                                 observers_[slot].estimate(), &y);
     return y;
   }
 
@@ -747,7 +766,7 @@ class FdiSystem {
       T sum = T(0);
       T sum_of_partials = T(0);
       std::size_t n = 0;
-      const std::size_t lag = observers_[params_.mmo_observer[i]].max_lag();
+      const std::size_t lag = ObserverMaxLag(*predictors_[params_.mmo_observer[i]]);
       for (std::size_t back = change; back + lag <= reach && n < params_.one_step.bias_samples;
            ++back, ++n) {
         sum_of_partials += sum;
@@ -910,6 +929,8 @@ class FdiSystem {
   static constexpr std::uint32_t kSampleCountLimit = 0xffffffffu;
   std::uint32_t samples_ = 0;
   Observer observers_[kNumObserverSlots];
+  // Per slot the table of its one-step predictions: FdiTables::predictors or the observer's.
+  const ObserverTable<T>* predictors_[kNumObserverSlots] = {};
   Observer twins_[3];
   Observer mmo_[3][kMmoNumModels];
   T frozen_u1_[3] = {T(0), T(0), T(0)};

@@ -13,6 +13,7 @@
 #include <array>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "anfis/runtime/fdi_system.h"
 
@@ -35,6 +36,10 @@ struct FdiConfig {
   double band_min_cm = -10.0;
   double band_max_cm = 70.0;
   runtime::FdiParameters<double> params{};
+  // Slots whose one-step predictions come from a one-step predictor (<models>/one-step/x12.json
+  // ...: FdiObserverSet) instead of the observer: "one_step_predictors": ["x12", "x13"], ascending
+  // slot order, each once; only with a one-step form. Empty: the observers' own (not written).
+  std::vector<int> one_step_predictors;
   // How the thresholds were derived (calibration command, runs, margins): free-form, kept.
   nlohmann::json calibration = nlohmann::json::object();
 };
