@@ -1,6 +1,6 @@
 // The one-step multiple-model identification (runtime/one_step_mmo.h): paths, errors and the
-// tests between the hypotheses by hand, the free-step (disturbance) test and its bound, the
-// horizon, and non-finite and huge residuals, for float and double.
+// tests between the hypotheses by hand, the free-step (disturbance) test and its bound, C's
+// tolerance on its departure, the horizon, and non-finite and huge residuals, for float and double.
 #include "anfis/runtime/one_step_mmo.h"
 
 #include <gtest/gtest.h>
@@ -46,7 +46,7 @@ TYPED_TEST(OneStepMmoTest, PathsAndErrorsByHand) {
   // Paths: A 0, 0; B 1, 2; C 2, 4; U 3, 6; errors about the anchor 0.5.
   EXPECT_NEAR(m.deviation(kMmoModelA), -0.5, 1e-6);
   EXPECT_NEAR(m.deviation(kMmoModelU), 5.5, 1e-5);
-  const OneStepMmoConfig<T> c{T(16), T(0), T(0), 10};
+  const OneStepMmoConfig<T> c{T(16), T(0), T(0), 10, T(0), 0};
   const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), c);
   ASSERT_TRUE(d.valid);
   EXPECT_NEAR(d.f[kMmoModelA], 0.5, 1e-6);                             // sqrt((0.25 + 0.25) / 2)
@@ -70,11 +70,11 @@ TYPED_TEST(OneStepMmoTest, CloseHypothesesStayUndecided) {
     const T r[kMmoNumModels] = {T(0), T(5), T(0.02), T(5)};
     m.Add(r, 100);
   }
-  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100});
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100, T(0), 0});
   EXPECT_FALSE(d.identified[kMmoModelA]);
   EXPECT_FALSE(d.identified[kMmoModelC]);
   // With a separation of 1 the evidence suffices.
-  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(1), T(0), T(0), 100}).identified[kMmoModelA]);
+  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(1), T(0), T(0), 100, T(0), 0}).identified[kMmoModelA]);
 }
 
 TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) {
@@ -82,8 +82,8 @@ TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) 
   // U's residual is a constant 0.1 cm per sample (a free step fits it exactly); A's is 0: A
   // explains the path, but no better than the free step.
   const OneStepMmo<T> m = ConstantStepPaths(T(0.1), 10);
-  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0), 100}).identified[kMmoModelA]);
-  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0), 100}).identified[kMmoModelA]);
+  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0), 100, T(0), 0}).identified[kMmoModelA]);
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0), 100, T(0), 0}).identified[kMmoModelA]);
 }
 
 // With the free step bounded by d_max, a step larger than any disturbance is a valve fault by
@@ -93,14 +93,48 @@ TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) 
 TYPED_TEST(OneStepMmoTest, ABoundedFreeStepTellsAValveByTheSizeOfItsStep) {
   using T = TypeParam;
   const OneStepMmo<T> m = ConstantStepPaths(T(0.1), 10);
-  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0), 100}).identified[kMmoModelA]);
-  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.2), 100}).identified[kMmoModelA]);
-  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100}).identified[kMmoModelA]);
-  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(300), T(0.04), 100}).identified[kMmoModelA]);
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0), 100, T(0), 0}).identified[kMmoModelA]);
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.2), 100, T(0), 0}).identified[kMmoModelA]);
+  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100, T(0), 0}).identified[kMmoModelA]);
+  EXPECT_FALSE(
+      m.Decide(Gamma<T>(T(1)), {T(4), T(300), T(0.04), 100, T(0), 0}).identified[kMmoModelA]);
   // A step within the bound stays a disturbance: U's residual 0.03 cm per sample, A's 0.
   const OneStepMmo<T> small = ConstantStepPaths(T(0.03), 40);
-  EXPECT_TRUE(small.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0.04), 100}).identified[kMmoModelA]);
-  EXPECT_FALSE(small.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100}).identified[kMmoModelA]);
+  EXPECT_TRUE(
+      small.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0.04), 100, T(0), 0}).identified[kMmoModelA]);
+  EXPECT_FALSE(
+      small.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100, T(0), 0}).identified[kMmoModelA]);
+}
+
+// C's departure known to +-rho: the level departs from U's path by 0.1 cm per sample, C predicts
+// 0.11 (a frozen valve whose flow change the model overstates by 10 %). Plain, C's path drifts by
+// 0.01 m: f_C = 0.01 x sqrt(sum m^2 / 30) = 0.178 after 30 samples, over Gamma = 0.05. Within
+// rho = 0.05 it keeps 0.0045 m (f_C = 0.080, still over); within rho = 0.2 it fits (s = -1 / 11).
+// A's plain test does not move with rho.
+TYPED_TEST(OneStepMmoTest, CsDepartureKnownWithinAToleranceFitsAnOverstatedGain) {
+  using T = TypeParam;
+  OneStepMmo<T> m;
+  m.Start(T(0), T(0), T(0.0025));
+  for (int k = 0; k < 30; ++k) {
+    const T r[kMmoNumModels] = {T(1), T(-1), T(-0.01), T(0.1)};
+    m.Add(r, 100);
+  }
+  const T sum_mm_over_m = T(30 * 31 * 61 / 6) / T(30);
+  const MmoDecision<T> plain = m.Decide(Gamma<T>(T(0.05)), {T(16), T(0), T(0), 100, T(0), 0});
+  EXPECT_NEAR(plain.f[kMmoModelC], 0.01 * std::sqrt(sum_mm_over_m), 1e-4);
+  EXPECT_FALSE(plain.identified[kMmoModelC]);
+  const MmoDecision<T> tight = m.Decide(Gamma<T>(T(0.05)), {T(16), T(0), T(0), 100, T(0.05), 0});
+  EXPECT_NEAR(tight.f[kMmoModelC], 0.0045 * std::sqrt(sum_mm_over_m), 1e-4);
+  EXPECT_FALSE(tight.identified[kMmoModelC]);
+  const MmoDecision<T> wide = m.Decide(Gamma<T>(T(0.05)), {T(16), T(0), T(0), 100, T(0.2), 0});
+  EXPECT_NEAR(wide.f[kMmoModelC], 0.0, 1e-3);
+  EXPECT_TRUE(wide.identified[kMmoModelC]);
+  EXPECT_EQ(wide.f[kMmoModelA], plain.f[kMmoModelA]);
+  EXPECT_EQ(wide.f[kMmoModelB], plain.f[kMmoModelB]);
+  // A tolerance that is not finite makes the decision invalid.
+  EXPECT_FALSE(
+      m.Decide(Gamma<T>(T(0.05)), {T(16), T(0), T(0), 100, std::numeric_limits<T>::quiet_NaN(), 0})
+          .valid);
 }
 
 TYPED_TEST(OneStepMmoTest, TheHorizonEndsThePath) {
@@ -122,12 +156,12 @@ TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
   const T skipped[kMmoNumModels] = {nan, T(0), T(0), T(0)};
   m.Add(skipped, 100);
   EXPECT_EQ(m.samples(), 0u);
-  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100}).valid);  // no sample yet
+  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100, T(0), 0}).valid);  // no sample yet
   for (int k = 0; k < 600; ++k) {
     const T r[kMmoNumModels] = {huge, -huge, huge / T(3), T(1e30)};
     m.Add(r, kOneStepMmoMaxHorizon);
   }
-  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(16), T(0), 600});
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(16), T(0), 600, T(0), 0});
   ASSERT_TRUE(d.valid);
   for (int x = 0; x < kMmoNumModels; ++x) {
     EXPECT_TRUE(std::isfinite(static_cast<double>(d.f[x]))) << x;
@@ -140,7 +174,7 @@ TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
     const T r[kMmoNumModels] = {T(0), T(1), T(1), T(1)};
     far.Add(r, kOneStepMmoMaxHorizon);
   }
-  const MmoDecision<T> e = far.Decide(Gamma<T>(T(1)), {T(16), T(16), T(0), 600});
+  const MmoDecision<T> e = far.Decide(Gamma<T>(T(1)), {T(16), T(16), T(0), 600, T(0), 0});
   for (int x = 0; x < kMmoNumModels; ++x) {
     EXPECT_TRUE(std::isfinite(static_cast<double>(e.f[x]))) << x;
   }
@@ -149,7 +183,7 @@ TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
   bad_variance.Add(skipped, 10);
   const T ok[kMmoNumModels] = {T(0), T(1), T(1), T(1)};
   bad_variance.Add(ok, 10);
-  EXPECT_FALSE(bad_variance.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 10}).valid);
+  EXPECT_FALSE(bad_variance.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 10, T(0), 0}).valid);
 }
 
 }  // namespace

@@ -26,6 +26,8 @@
 #include "anfis/core/util/atomic_file.h"
 #include "anfis/core/util/error.h"
 #include "anfis/core/util/json_cursor.h"
+#include "anfis/validation/campaign_scenario.h"
+#include "anfis/validation/campaign_spec.h"
 #include "anfis/validation/fdi_calibration.h"
 #include "anfis/validation/fdi_validation.h"
 #include "support/scratch_dir.h"
@@ -708,6 +710,36 @@ TEST(FdiCalibrationTest, DeterministicFollowsItsRuleAndReproducesTheCommittedFil
 
 // The committed variants of the FDI (models/fdi-variants/, measured in docs/fdi.md) are what
 // `anfis calibrate` writes from their own settings, like models/fdi.json.
+// Scenario 17 of the default campaign (a valve stuck open at 394 s on a rig with 0.073 cm of
+// sensor noise): at F_ACT, three samples after the onset, the detector's knee lies ten samples
+// before the onset, and B's path, replayed from there, starts above its threshold and never
+// recovers (the sensor alarm on L1 follows a minute later). Re-estimating the change time on the
+// samples after F_ACT (refine_samples) restarts the paths from the onset, and B is named.
+TEST(FdiOneStepTest, RefiningTheChangeTimeNamesAStuckOpenValveTheFirstKneeMissed) {
+  const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
+  const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, 17));
+  const FdiConfig variant = LoadFdiConfig("models/fdi-variants/one-step-robust-predictors.json");
+  ASSERT_GT(variant.params.one_step_mmo.refine_samples, 0u);
+  const FdiObserverSet& set = TheFdi().set;
+  for (const std::uint32_t refine : {0u, variant.params.one_step_mmo.refine_samples}) {
+    SCOPED_TRACE("refine_samples " + std::to_string(refine));
+    FdiConfig c = variant;
+    c.params.one_step_mmo.refine_samples = refine;
+    const HostFactory factory(&set, c);
+    const std::unique_ptr<LoopFdi> fdi = factory.Make(true);
+    const FdiRunSummary sum = RunFdiScenario(s, fdi.get(), FdiRunOptions{});
+    ASSERT_GT(sum.detection_s, 394.0);
+    if (refine == 0) {
+      EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kNone);
+      EXPECT_EQ(sum.sensor_alarm, 0);
+    } else {
+      EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kStuckAtMaximum);
+      EXPECT_LE(sum.alarm_s, 394.0 + 15.0);
+      EXPECT_EQ(sum.sensor_alarm, -1);
+    }
+  }
+}
+
 TEST(FdiCalibrationTest, TheCommittedVariantsAreFixedPointsOfTheCalibration) {
   std::size_t seen = 0;
   for (const fs::directory_entry& e : fs::directory_iterator("models/fdi-variants")) {

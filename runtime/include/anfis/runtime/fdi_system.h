@@ -542,6 +542,16 @@ class FdiSystem {
         if (above && os_quiet_samples_ >= params_.one_step.window_samples &&
             params_.detection == DetectionFunction::kOneStep) {
           StartOneStepMmo(false);
+        } else if (os_refine_left_ > 0) {
+          // The change time as the detector now sees it (a few samples of the fault tell the
+          // knee far better than the first one): the paths restart from it when it moved.
+          --os_refine_left_;
+          const std::uint32_t change = OneStepChange();
+          if (change != os_since_ + 1) {
+            BeginOneStepPaths(change);
+          } else {
+            StepOneStepMmo();
+          }
         } else {
           StepOneStepMmo();
         }
@@ -743,8 +753,15 @@ class FdiSystem {
     mmo_active_ = true;
     f_act_samples_ = 0;
     os_quiet_samples_ = 0;
-    // The loop was last alive `since_loop_ok_` samples back: the change is there.
-    std::uint32_t change = loop_lost_at_start ? since_loop_ok_ : OneStepChange();
+    // The loop was last alive `since_loop_ok_` samples back: the change is there (and known).
+    os_refine_left_ = loop_lost_at_start || params_.detection != DetectionFunction::kOneStep
+                          ? 0u
+                          : params_.one_step_mmo.refine_samples;
+    BeginOneStepPaths(loop_lost_at_start ? since_loop_ok_ : OneStepChange());
+  }
+
+  // The paths from a change `change` samples back (see StartOneStepMmo).
+  void BeginOneStepPaths(std::uint32_t change) {
     // Within the configured rewind (not the ring's capacity, so that every build of the same
     // configuration decides alike) and the samples stored.
     const std::size_t newest_back = ring_count_ > 0 ? ring_count_ - 1 : 0;
@@ -940,6 +957,7 @@ class FdiSystem {
   T os_prediction_[3][kMmoNumModels] = {};    // their newest predictions, cm
   std::uint32_t os_since_ = 0;                // samples since the change (one-step form)
   std::uint32_t os_quiet_samples_ = 0;        // samples the detector has been below threshold
+  std::uint32_t os_refine_left_ = 0;          // samples left to re-estimate the change time
   std::uint32_t f_act_samples_ = 0;           // samples with F_ACT on and no alarm, saturating
   std::uint32_t since_low_ = 0;               // samples since the detection function was quiet
   std::uint32_t since_loop_ok_ = 0;           // samples since the u1 loop current was alive

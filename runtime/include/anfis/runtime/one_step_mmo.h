@@ -14,8 +14,10 @@
 // | --- | --- | --- |
 // | path (cm) | E_X(m) = sum_{j=1}^{m} (e_X[tau + j] - b), m = 1 ... M | - |
 // | anchor c, bias b | c: the mean path level over the samples before tau; b: the mean residual there (cm/sample) | Start |
-// | error (cm^2) | SSE_X = sum_m (E_X(m) - c)^2 | - |
+// | error (cm^2) | SSE_X = sum_m (E_X(m) - c)^2 (C with rho below) | - |
 // | error function (cm) | f_X = sqrt(SSE_X / m), reported as eq. (20)'s f_X | MmoDecision::f |
+// | C's predicted difference (cm) | D_C(m) = sum_{j=1}^{m} (h^_C[tau + j] - h^_U[tau + j]) = E_U(m) - E_C(m) | - |
+// | C's error, its difference known to +-rho (cm^2) | SSE_C = min_{|s| <= rho} sum_m (E_C(m) - c - s D_C(m))^2 (rho = 0: the plain sum) | - |
 // | free step G (cm^2) | SSE_G = min_{|d| <= d_max} sum_m (E_U(m) - c - d m)^2: a constant flow change (a drain or inflow) of at most d_max | - |
 // | log-likelihood ratio | L(Y : X) = (SSE_Y - SSE_X) / (2 sigma^2), sigma^2 the variance of a reading | - |
 // clang-format on
@@ -31,7 +33,16 @@
 // largest drain or inflow the rig's tank 1 can see. A stuck valve whose flow change exceeds it
 // is then told from any disturbance by its size alone, within a few samples, and a saturated
 // loop (after a valve stuck at maximum the command soon sits at 0 %) no longer hides it; a
-// disturbance within it is still explained by G. 0 leaves d free. Every
+// disturbance within it is still explained by G. 0 leaves d free.
+// A valve frozen at its last position differs from the healthy one only by the flow of the
+// command's moves since, which the models know only so well (a predictor's sensitivity to u1 is
+// 0.93-1.15 x the plant's, a rig's valve gain a few per cent off the model's): C predicts the
+// levels' departure D_C from the actual input's path, and with c_gain_tolerance rho > 0 the truth
+// may be (1 + s) D_C for any |s| <= rho, so a frozen valve is still explained by C instead of
+// drifting away from it (its path error would otherwise grow with the command's move at any
+// fixed Gamma). A and B keep the plain test: their departures are large, and a tolerance there
+// lets a drain or inflow pass for a closed or open valve (docs/fdi.md). rho = 0 is the plain
+// test. Every
 // threshold is in units the noise defines (anfis calibrate: separation_llr = ln(1 / p) for the
 // stated false-alarm probability p), Gamma as in eq. (22) from the calibration's fault runs.
 //
@@ -51,6 +62,7 @@ namespace anfis::runtime {
 
 constexpr std::uint32_t kOneStepMmoMaxHorizon = 600;  // samples
 constexpr double kOneStepMmoPathLimitCm = 1000.0;
+constexpr std::uint32_t kOneStepMmoMaxRefine = 30;  // samples
 
 template <typename T>
 struct OneStepMmoConfig {
@@ -58,6 +70,10 @@ struct OneStepMmoConfig {
   T disturbance_llr;              // L(G : X) the free step needs, >= 0 (0 = no such test)
   T disturbance_max_cm;           // d_max: |d| of G, cm per sample, >= 0 (0 = unbounded)
   std::uint32_t horizon_samples;  // M, 1 ... kOneStepMmoMaxHorizon
+  T c_gain_tolerance;             // rho: the relative uncertainty of D_C, 0 ... 1 (0 = none)
+  // R: on each of the R samples after the start the change time is estimated anew and the paths
+  // restart from it when it moved (fdi_system.h), 0 ... kOneStepMmoMaxRefine (0 = never).
+  std::uint32_t refine_samples;
 };
 
 template <typename T>
@@ -75,6 +91,9 @@ class OneStepMmo {
       path_[x] = T(0);
       sse_[x] = T(0);
     }
+    predicted_c_ = T(0);
+    sum_ed_c_ = T(0);
+    sum_dd_c_ = T(0);
     sum_m_u_ = T(0);
     sum_mm_ = T(0);
   }
@@ -95,6 +114,12 @@ class OneStepMmo {
       const T d = p - anchor_;
       sse_[x] += d * d;
     }
+    // D_C = E_U - E_C: the difference of the two predictions, summed.
+    T q = predicted_c_ + (residual_cm[kMmoModelU] - residual_cm[kMmoModelC]);
+    q = q > limit ? limit : (q < -limit ? -limit : q);
+    predicted_c_ = q;
+    sum_ed_c_ += (path_[kMmoModelC] - anchor_) * q;
+    sum_dd_c_ += q * q;
     sum_m_u_ += m * (path_[kMmoModelU] - anchor_);
     sum_mm_ += m * m;
   }
@@ -109,19 +134,22 @@ class OneStepMmo {
     d.valid = samples_ > 0 && IsFinite(variance_) && variance_ > T(0) &&
               IsFinite(c.separation_llr) && IsFinite(c.disturbance_llr) &&
               IsFinite(c.disturbance_max_cm);
+    T sse[kMmoNumModels];
     for (int x = 0; x < kMmoNumModels; ++x) {
-      d.f[x] = samples_ > 0 ? std::sqrt(sse_[x] / static_cast<T>(samples_)) : T(0);
+      sse[x] = x == kMmoModelC ? ToleratedCError(c.c_gain_tolerance) : sse_[x];
+      d.f[x] = samples_ > 0 ? std::sqrt(sse[x] / static_cast<T>(samples_)) : T(0);
       d.b[x] = !(d.f[x] <= g[x]);
     }
+    d.valid = d.valid && IsFinite(c.c_gain_tolerance);
     if (!d.valid) return d;
     const T two_var = T(2) * variance_;
     const T sse_g = FreeStepError(c.disturbance_max_cm);
     for (int x = kMmoModelA; x <= kMmoModelC; ++x) {
       bool out = !d.b[x];
       for (int y = 0; y < kMmoNumModels && out; ++y) {
-        if (y != x) out = (sse_[y] - sse_[x]) / two_var >= c.separation_llr;
+        if (y != x) out = (sse[y] - sse[x]) / two_var >= c.separation_llr;
       }
-      if (out && c.disturbance_llr > T(0)) out = (sse_g - sse_[x]) / two_var >= c.disturbance_llr;
+      if (out && c.disturbance_llr > T(0)) out = (sse_g - sse[x]) / two_var >= c.disturbance_llr;
       d.identified[x] = out;
       d.eta[x] = out;
     }
@@ -129,6 +157,16 @@ class OneStepMmo {
   }
 
  private:
+  // SSE_C with |s| <= rho (rho <= 0 or no D_C yet: the plain sum).
+  T ToleratedCError(T rho) const {
+    const T plain = sse_[kMmoModelC];
+    if (!(rho > T(0)) || !(sum_dd_c_ > T(0))) return plain;
+    T s = sum_ed_c_ / sum_dd_c_;
+    s = s > rho ? rho : (s < -rho ? -rho : s);
+    const T sse = plain - T(2) * s * sum_ed_c_ + s * s * sum_dd_c_;
+    return sse > T(0) ? sse : T(0);
+  }
+
   // SSE_G: U's path less the best d m with |d| <= d_max (d_max <= 0: unbounded).
   T FreeStepError(T d_max) const {
     if (!(sum_mm_ > T(0))) return sse_[kMmoModelU];
@@ -151,8 +189,11 @@ class OneStepMmo {
   std::uint32_t samples_ = 0;
   T path_[kMmoNumModels] = {};
   T sse_[kMmoNumModels] = {};
-  T sum_m_u_ = T(0);  // sum m (E_U(m) - c)
-  T sum_mm_ = T(0);   // sum m^2
+  T predicted_c_ = T(0);  // D_C(m), cm
+  T sum_ed_c_ = T(0);     // sum (E_C(m) - c) D_C(m)
+  T sum_dd_c_ = T(0);     // sum D_C(m)^2
+  T sum_m_u_ = T(0);      // sum m (E_U(m) - c)
+  T sum_mm_ = T(0);       // sum m^2
 };
 
 }  // namespace anfis::runtime
