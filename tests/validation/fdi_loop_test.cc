@@ -616,6 +616,10 @@ TEST(FdiCalibrationTest, SettingsErrors) {
   const Error window =
       SettingsError(WithSettings([](nlohmann::json* j) { (*j)["mmo_window_s"] = 0; }));
   EXPECT_NE(window.where().find("/settings/mmo_window_s"), std::string::npos) << window.what();
+  const Error window_c =
+      SettingsError(WithSettings([](nlohmann::json* j) { (*j)["mmo_window_c_s"] = -1; }));
+  EXPECT_NE(window_c.where().find("/settings/mmo_window_c_s"), std::string::npos)
+      << window_c.what();
   const Error empty = SettingsError(
       WithSettings([](nlohmann::json* j) { (*j)["fault_free"] = nlohmann::json::array(); }));
   EXPECT_NE(empty.where().find("/settings/fault_free"), std::string::npos) << empty.what();

@@ -154,7 +154,7 @@ FdiCalibrationSettings FdiCalibrationSettings::FromConfig(const FdiConfig& confi
   c.RequireObject();
   c.RejectUnknownKeys({"fault_free", "perturbed", "faults", "design_set_point_cm",
                        "detection_margin", "sensor_margin", "mmo_margin", "mmo_window_s",
-                       "detection_false_alarm_probability"});
+                       "mmo_window_c_s", "detection_false_alarm_probability"});
   FdiCalibrationSettings s;
   const JsonCursor ff = c["fault_free"];
   if (ff.Size() == 0) ff.Fail("needs at least one fault-free scenario");
@@ -182,10 +182,12 @@ FdiCalibrationSettings FdiCalibrationSettings::FromConfig(const FdiConfig& confi
   s.sensor_margin = c.NumberOr("sensor_margin", s.sensor_margin);
   s.mmo_margin = c.NumberOr("mmo_margin", s.mmo_margin);
   s.mmo_window_s = c.NumberOr("mmo_window_s", s.mmo_window_s);
+  s.mmo_window_c_s = c.NumberOr("mmo_window_c_s", s.mmo_window_s);
   for (double m : {s.detection_margin, s.sensor_margin, s.mmo_margin}) {
     if (!(m >= 1)) c.Fail("margins must be >= 1");
   }
   if (!(s.mmo_window_s > 0)) c["mmo_window_s"].Fail("must be > 0");
+  if (!(s.mmo_window_c_s > 0)) c["mmo_window_c_s"].Fail("must be > 0");
   if (c.Has("detection_false_alarm_probability")) {
     const JsonCursor a = c["detection_false_alarm_probability"];
     s.detection_false_alarm_probability = a.Number();
@@ -209,6 +211,7 @@ nlohmann::json FdiCalibrationSettings::ToJson() const {
   j["sensor_margin"] = sensor_margin;
   j["mmo_margin"] = mmo_margin;
   j["mmo_window_s"] = mmo_window_s;
+  j["mmo_window_c_s"] = mmo_window_c_s;
   j["detection_false_alarm_probability"] = detection_false_alarm_probability;
   return j;
 }
@@ -345,7 +348,8 @@ FdiCalibrationSummary CalibrateFdi(const FdiConfig& start, const FdiCalibrationS
     const auto& f = Column(trace, "mmo" + std::to_string(i + 1) + "_f_" + kLetters[model]);
     double m = 0;
     for (size_t k = 0; k < t.size(); ++k) {
-      if (t[k] >= from_s && t[k] <= from_s + s.mmo_window_s) m = std::max(m, f[k]);
+      const double window = model == runtime::kMmoModelC ? s.mmo_window_c_s : s.mmo_window_s;
+      if (t[k] >= from_s && t[k] <= from_s + window) m = std::max(m, f[k]);
     }
     return m;
   };
@@ -420,7 +424,7 @@ FdiCalibrationSummary CalibrateFdi(const FdiConfig& start, const FdiCalibrationS
       "threshold = the Gaussian quantile of detection_false_alarm_probability (one-step "
       "detection) or detection_margin x fault-free maximum; sensor thresholds = "
       "sensor_margin^2 x fault-free maxima; Gamma = mmo_margin x the largest error of the "
-      "matching model within mmo_window_s of F_ACT";
+      "matching model within mmo_window_s (C: mmo_window_c_s) of F_ACT";
   config.calibration = cal;
   FdiCalibrationSummary out;
   out.config = config;

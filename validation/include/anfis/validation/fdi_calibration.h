@@ -18,7 +18,8 @@
 //     sensor decision function's (eq. (18), a product of two errors) is sensor_margin^2 x its
 //     largest in the fault-free and the perturbed runs (no confirmation stands behind a sensor
 //     alarm).
-//  3. MMO thresholds (eq. (22)): the fault runs with that detection; over mmo_window_s after F_ACT,
+//  3. MMO thresholds (eq. (22)): the fault runs with that detection; over mmo_window_s after F_ACT
+//     (mmo_window_c_s for C),
 //     the largest error of the model that matches the fault (A for stuck at minimum and for the
 //     controller failure, where CV1 closes, B for stuck at maximum, C for stuck at last
 //     position), per MMO; Gamma_X = mmo_margin x that. Gamma_U, the actual-input model's, which
@@ -56,6 +57,9 @@ struct FdiCalibrationSettings {
   double sensor_margin = 1.5;
   double mmo_margin = 1.5;
   double mmo_window_s = 30;
+  // C's window (default mmo_window_s): a frozen valve is named only once the command has moved
+  // (c_min_move_pct), so C's matching error is taken over the time that takes.
+  double mmo_window_c_s = 30;
   // The one-step detection (runtime/one_step_detector.h): its threshold z_a is the two-sided
   // Gaussian quantile of this false-alarm probability per sample and window length.
   double detection_false_alarm_probability = 1e-7;
