@@ -4,7 +4,8 @@
 #                     [PREFIX <file-prefix>])
 #
 # Runs the built `anfis emit` into ${CMAKE_CURRENT_BINARY_DIR}/<name>/ whenever the tool, one of
-# the six observer models <dir>/x12.json ... x32.json or the FDI configuration changes, and adds a
+# the six observer models <dir>/x12.json ... x32.json, a one-step predictor <dir>/one-step/x*.json
+# or the FDI configuration changes, and adds a
 # STATIC library <name> that compiles the generated <prefix>fdi.cc the way firmware compiles it:
 # every warning an error, no exceptions, no RTTI. Linking <name> gives the folder of the generated
 # <prefix>fdi_tables.h as include directory and the runtime headers. The folder is also returned
@@ -30,6 +31,9 @@ function(anfis_generated_fdi name)
   foreach(observer x12 x13 x21 x23 x31 x32)
     list(APPEND models ${ARG_MODELS}/${observer}.json)
   endforeach()
+  # The one-step predictors a configuration may name (core/fdi/fdi_observers.h).
+  file(GLOB predictors CONFIGURE_DEPENDS ${ARG_MODELS}/one-step/x*.json)
+  list(APPEND models ${predictors})
   set(prefix_args)
   if(ARG_PREFIX)
     set(prefix_args --prefix ${ARG_PREFIX})

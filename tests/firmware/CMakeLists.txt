@@ -18,11 +18,17 @@ include(ExternalProject)
 # files; the host library of the same name compiles them as cmake/AnfisGenerated.cmake does (every
 # warning an error, no exceptions, no RTTI) for the comparison with the QEMU run.
 set(_fw_models ${PROJECT_SOURCE_DIR}/models/observers)
-set(_fw_fdi ${PROJECT_SOURCE_DIR}/models/fdi.json)
+# The configuration the firmware is built from (another one measures a variant's footprint and
+# step cost: BENCHMARKS.md).
+set(ANFIS_FIRMWARE_FDI ${PROJECT_SOURCE_DIR}/models/fdi.json CACHE FILEPATH
+    "FDI configuration of the firmware build")
+set(_fw_fdi ${ANFIS_FIRMWARE_FDI})
 set(_fw_model_files)
 foreach(_fw_observer x12 x13 x21 x23 x31 x32)
   list(APPEND _fw_model_files ${_fw_models}/${_fw_observer}.json)
 endforeach()
+file(GLOB _fw_predictors CONFIGURE_DEPENDS ${_fw_models}/one-step/x*.json)
+list(APPEND _fw_model_files ${_fw_predictors})
 foreach(_fw_scalar float double)
   set(_fw_dir ${CMAKE_CURRENT_BINARY_DIR}/firmware_fdi_${_fw_scalar})
   set(_fw_p ${_fw_dir}/${_fw_scalar}_)

@@ -137,6 +137,30 @@ TYPED_TEST(OneStepMmoTest, CsDepartureKnownWithinAToleranceFitsAnOverstatedGain)
           .valid);
 }
 
+// The free step with the loop's moves known to +-rho: U's path is a drain of 0.03 cm per sample
+// plus 20 % of the effect of the loop's moves since the change (D_C grows as the loop reacts), the
+// predictors' overstated sensitivity to u1; A's residual is 0. Bounded at 0.04 cm and with rho = 0
+// G is left with 0.2 D_C and A passes for the cause; with rho = 0.25 G explains the path as well
+// as A does, and A is not named.
+TYPED_TEST(OneStepMmoTest, TheFreeStepAllowsForTheModelsErrorOnTheLoopsMoves) {
+  using T = TypeParam;
+  OneStepMmo<T> m;
+  m.Start(T(0), T(0), T(0.0025));
+  for (int k = 1; k <= 40; ++k) {
+    const T move = T(0.004) * static_cast<T>(k);  // e_U - e_C: the loop's moves, growing
+    const T e_u = T(0.03) + T(0.2) * move;
+    const T r[kMmoNumModels] = {T(0), T(3), e_u - move, e_u};
+    m.Add(r, 100);
+  }
+  const MmoDecision<T> plain = m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100, T(0), 0});
+  EXPECT_TRUE(plain.identified[kMmoModelA]);
+  const MmoDecision<T> tolerant = m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100, T(0.25), 0});
+  EXPECT_FALSE(tolerant.identified[kMmoModelA]);
+  // Without the disturbance test A is named either way.
+  EXPECT_TRUE(
+      m.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0.04), 100, T(0.25), 0}).identified[kMmoModelA]);
+}
+
 TYPED_TEST(OneStepMmoTest, TheHorizonEndsThePath) {
   using T = TypeParam;
   OneStepMmo<T> m;

@@ -104,7 +104,7 @@ constexpr FdiChoices kFdiFuModeChoices = {"::anfis::runtime::FuMode",
   X(kMmoDisturbanceLlr, "/mmo/one_step/disturbance_llr", one_step_mmo.disturbance_llr, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 0, kNone, nullptr) \
   X(kMmoDisturbanceMax, "/mmo/one_step/disturbance_max_cm", one_step_mmo.disturbance_max_cm, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 0, kNone, nullptr) \
   X(kMmoHorizon, "/mmo/one_step/horizon_samples", one_step_mmo.horizon_samples, 1, 1, kCount, 1, kOneStepMmoMaxHorizon, kFdiOptional, 120, kNone, nullptr) \
-  X(kMmoCGainTolerance, "/mmo/one_step/c_gain_tolerance", one_step_mmo.c_gain_tolerance, 1, 1, kReal, 0, 1, kFdiOptional, 0, kNone, nullptr) \
+  X(kMmoU1MoveTolerance, "/mmo/one_step/u1_move_tolerance", one_step_mmo.u1_move_tolerance, 1, 1, kReal, 0, 1, kFdiOptional, 0, kNone, nullptr) \
   X(kMmoRefine, "/mmo/one_step/refine_samples", one_step_mmo.refine_samples, 1, 1, kCount, 0, kOneStepMmoMaxRefine, kFdiOptional, 0, kNone, nullptr) \
   X(kGammaA, "/mmo/thresholds_cm/#/a", mmo_thresholds[i].gamma_a, 3, 1, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, nullptr) \
   X(kGammaB, "/mmo/thresholds_cm/#/b", mmo_thresholds[i].gamma_b, 3, 1, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, nullptr) \

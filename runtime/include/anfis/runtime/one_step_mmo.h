@@ -18,7 +18,7 @@
 // | error function (cm) | f_X = sqrt(SSE_X / m), reported as eq. (20)'s f_X | MmoDecision::f |
 // | C's predicted difference (cm) | D_C(m) = sum_{j=1}^{m} (h^_C[tau + j] - h^_U[tau + j]) = E_U(m) - E_C(m) | - |
 // | C's error, its difference known to +-rho (cm^2) | SSE_C = min_{|s| <= rho} sum_m (E_C(m) - c - s D_C(m))^2 (rho = 0: the plain sum) | - |
-// | free step G (cm^2) | SSE_G = min_{|d| <= d_max} sum_m (E_U(m) - c - d m)^2: a constant flow change (a drain or inflow) of at most d_max | - |
+// | free step G (cm^2) | SSE_G = min_{|d| <= d_max, |s| <= rho} sum_m (E_U(m) - c - d m - s D_C(m))^2: a constant flow change (a drain or inflow) of at most d_max, the loop's moves since tau known to +-rho | - |
 // | log-likelihood ratio | L(Y : X) = (SSE_Y - SSE_X) / (2 sigma^2), sigma^2 the variance of a reading | - |
 // clang-format on
 //
@@ -34,15 +34,16 @@
 // is then told from any disturbance by its size alone, within a few samples, and a saturated
 // loop (after a valve stuck at maximum the command soon sits at 0 %) no longer hides it; a
 // disturbance within it is still explained by G. 0 leaves d free.
-// A valve frozen at its last position differs from the healthy one only by the flow of the
-// command's moves since, which the models know only so well (a predictor's sensitivity to u1 is
-// 0.93-1.15 x the plant's, a rig's valve gain a few per cent off the model's): C predicts the
-// levels' departure D_C from the actual input's path, and with c_gain_tolerance rho > 0 the truth
-// may be (1 + s) D_C for any |s| <= rho, so a frozen valve is still explained by C instead of
+// The effect of the command's moves since tau is known only so well (a predictor's sensitivity
+// to u1 is 0.93-1.15 x the plant's, a rig's valve gain a few per cent off the model's), and it is
+// what a frozen valve changes: C predicts the levels' departure D_C from the actual input's path
+// (D_C is minus the predicted effect of the moves). With u1_move_tolerance rho > 0 the truth may
+// be (1 + s) D_C for any |s| <= rho, so a frozen valve is still explained by C instead of
 // drifting away from it (its path error would otherwise grow with the command's move at any
-// fixed Gamma). A and B keep the plain test: their departures are large, and a tolerance there
-// lets a drain or inflow pass for a closed or open valve (docs/fdi.md). rho = 0 is the plain
-// test. Every
+// fixed Gamma), and the free step G may take s D_C as well, so a drain the loop is compensating is
+// not mistaken for a closed valve because U overstates the compensation. A and B keep the plain
+// test: their departures are large, and a tolerance there lets a drain or inflow pass for a
+// closed or open valve (docs/fdi.md). rho = 0 is the plain test. Every
 // threshold is in units the noise defines (anfis calibrate: separation_llr = ln(1 / p) for the
 // stated false-alarm probability p), Gamma as in eq. (22) from the calibration's fault runs.
 //
@@ -70,7 +71,7 @@ struct OneStepMmoConfig {
   T disturbance_llr;              // L(G : X) the free step needs, >= 0 (0 = no such test)
   T disturbance_max_cm;           // d_max: |d| of G, cm per sample, >= 0 (0 = unbounded)
   std::uint32_t horizon_samples;  // M, 1 ... kOneStepMmoMaxHorizon
-  T c_gain_tolerance;             // rho: the relative uncertainty of D_C, 0 ... 1 (0 = none)
+  T u1_move_tolerance;            // rho: the relative uncertainty of D_C in C and G, 0 ... 1
   // R: on each of the R samples after the start the change time is estimated anew and the paths
   // restart from it when it moved (fdi_system.h), 0 ... kOneStepMmoMaxRefine (0 = never).
   std::uint32_t refine_samples;
@@ -94,6 +95,7 @@ class OneStepMmo {
     predicted_c_ = T(0);
     sum_ed_c_ = T(0);
     sum_dd_c_ = T(0);
+    sum_m_dc_ = T(0);
     sum_m_u_ = T(0);
     sum_mm_ = T(0);
   }
@@ -120,6 +122,7 @@ class OneStepMmo {
     predicted_c_ = q;
     sum_ed_c_ += (path_[kMmoModelC] - anchor_) * q;
     sum_dd_c_ += q * q;
+    sum_m_dc_ += m * q;
     sum_m_u_ += m * (path_[kMmoModelU] - anchor_);
     sum_mm_ += m * m;
   }
@@ -136,14 +139,14 @@ class OneStepMmo {
               IsFinite(c.disturbance_max_cm);
     T sse[kMmoNumModels];
     for (int x = 0; x < kMmoNumModels; ++x) {
-      sse[x] = x == kMmoModelC ? ToleratedCError(c.c_gain_tolerance) : sse_[x];
+      sse[x] = x == kMmoModelC ? ToleratedCError(c.u1_move_tolerance) : sse_[x];
       d.f[x] = samples_ > 0 ? std::sqrt(sse[x] / static_cast<T>(samples_)) : T(0);
       d.b[x] = !(d.f[x] <= g[x]);
     }
-    d.valid = d.valid && IsFinite(c.c_gain_tolerance);
+    d.valid = d.valid && IsFinite(c.u1_move_tolerance);
     if (!d.valid) return d;
     const T two_var = T(2) * variance_;
-    const T sse_g = FreeStepError(c.disturbance_max_cm);
+    const T sse_g = FreeStepError(c.disturbance_max_cm, c.u1_move_tolerance);
     for (int x = kMmoModelA; x <= kMmoModelC; ++x) {
       bool out = !d.b[x];
       for (int y = 0; y < kMmoNumModels && out; ++y) {
@@ -167,14 +170,50 @@ class OneStepMmo {
     return sse > T(0) ? sse : T(0);
   }
 
-  // SSE_G: U's path less the best d m with |d| <= d_max (d_max <= 0: unbounded).
-  T FreeStepError(T d_max) const {
-    if (!(sum_mm_ > T(0))) return sse_[kMmoModelU];
-    if (!(d_max > T(0))) return sse_[kMmoModelU] - sum_m_u_ * sum_m_u_ / sum_mm_;
-    T d = sum_m_u_ / sum_mm_;
-    d = d > d_max ? d_max : (d < -d_max ? -d_max : d);
-    const T sse = sse_[kMmoModelU] - T(2) * d * sum_m_u_ + d * d * sum_mm_;
-    return sse > T(0) ? sse : T(0);
+  // SSE_G: U's path less the best d m with |d| <= d_max (d_max <= 0: unbounded) and, with
+  // rho > 0, less s D_C with |s| <= rho (the loop's moves since the change, known to +-rho as
+  // C's departure is): a convex quadratic in (d, s) minimised over the box, whose minimum is the
+  // free one when inside it or else the best of the four edges' (each a clamped 1-D minimum).
+  T FreeStepError(T d_max, T rho) const {
+    const T syy = sse_[kMmoModelU];
+    if (!(sum_mm_ > T(0))) return syy;
+    const bool bounded = d_max > T(0);
+    const T smy = sum_m_u_, smm = sum_mm_;
+    const bool scaled = rho > T(0) && sum_dd_c_ > T(0);
+    const T sqq = scaled ? sum_dd_c_ : T(0);
+    const T sqy = scaled ? sum_ed_c_ + sum_dd_c_ : T(0);  // sum (E_U - c) D_C, E_U = E_C + D_C
+    const T smq = scaled ? sum_m_dc_ : T(0);
+    const T s_lim = scaled ? rho : T(0);
+    const auto clamp = [](T v, T lim) { return v > lim ? lim : (v < -lim ? -lim : v); };
+    const auto clamp_d = [&](T d) { return bounded ? clamp(d, d_max) : d; };
+    const auto q = [&](T d, T sc) {
+      const T v = syy - T(2) * d * smy - T(2) * sc * sqy + d * d * smm + sc * sc * sqq +
+                  T(2) * d * sc * smq;
+      return v > T(0) ? v : T(0);
+    };
+    // s = 0 edge (the whole problem when not scaled).
+    T best = q(clamp_d(smy / smm), T(0));
+    if (!scaled) return best;
+    const T det = smm * sqq - smq * smq;
+    if (det > T(0)) {
+      const T d = (smy * sqq - sqy * smq) / det;
+      const T sc = (sqy * smm - smy * smq) / det;
+      const bool d_inside = !bounded || (d >= -d_max && d <= d_max);
+      if (d_inside && sc >= -s_lim && sc <= s_lim) return q(d, sc);
+    }
+    const T s_edges[2] = {s_lim, -s_lim};
+    for (const T sc : s_edges) {
+      const T v = q(clamp_d((smy - sc * smq) / smm), sc);
+      best = v < best ? v : best;
+    }
+    if (bounded) {
+      const T d_edges[2] = {d_max, -d_max};
+      for (const T d : d_edges) {
+        const T v = q(d, clamp((sqy - d * smq) / sqq, s_lim));
+        best = v < best ? v : best;
+      }
+    }
+    return best;
   }
 
   static T Limit(T v) {
@@ -192,6 +231,7 @@ class OneStepMmo {
   T predicted_c_ = T(0);  // D_C(m), cm
   T sum_ed_c_ = T(0);     // sum (E_C(m) - c) D_C(m)
   T sum_dd_c_ = T(0);     // sum D_C(m)^2
+  T sum_m_dc_ = T(0);     // sum m D_C(m)
   T sum_m_u_ = T(0);      // sum m (E_U(m) - c)
   T sum_mm_ = T(0);       // sum m^2
 };
