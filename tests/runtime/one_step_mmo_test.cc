@@ -34,6 +34,12 @@ OneStepMmo<T> ConstantStepPaths(T u_residual, int samples) {
   return m;
 }
 
+// Whether A is identified under tests c (Gamma 1 cm for every model).
+template <typename T>
+bool NamesA(const OneStepMmo<T>& m, const OneStepMmoConfig<T>& c) {
+  return m.Decide(Gamma<T>(T(1)), c).identified[kMmoModelA];
+}
+
 TYPED_TEST(OneStepMmoTest, PathsAndErrorsByHand) {
   using T = TypeParam;
   OneStepMmo<T> m;
@@ -74,7 +80,7 @@ TYPED_TEST(OneStepMmoTest, CloseHypothesesStayUndecided) {
   EXPECT_FALSE(d.identified[kMmoModelA]);
   EXPECT_FALSE(d.identified[kMmoModelC]);
   // With a separation of 1 the evidence suffices.
-  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(1), T(0), T(0), 100, T(0), 0}).identified[kMmoModelA]);
+  EXPECT_TRUE(NamesA<T>(m, {T(1), T(0), T(0), 100, T(0), 0}));
 }
 
 TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) {
@@ -82,8 +88,8 @@ TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) 
   // U's residual is a constant 0.1 cm per sample (a free step fits it exactly); A's is 0: A
   // explains the path, but no better than the free step.
   const OneStepMmo<T> m = ConstantStepPaths(T(0.1), 10);
-  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0), 100, T(0), 0}).identified[kMmoModelA]);
-  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0), 100, T(0), 0}).identified[kMmoModelA]);
+  EXPECT_TRUE(NamesA<T>(m, {T(4), T(0), T(0), 100, T(0), 0}));
+  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0), 100, T(0), 0}));
 }
 
 // With the free step bounded by d_max, a step larger than any disturbance is a valve fault by
@@ -93,17 +99,14 @@ TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) 
 TYPED_TEST(OneStepMmoTest, ABoundedFreeStepTellsAValveByTheSizeOfItsStep) {
   using T = TypeParam;
   const OneStepMmo<T> m = ConstantStepPaths(T(0.1), 10);
-  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0), 100, T(0), 0}).identified[kMmoModelA]);
-  EXPECT_FALSE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.2), 100, T(0), 0}).identified[kMmoModelA]);
-  EXPECT_TRUE(m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100, T(0), 0}).identified[kMmoModelA]);
-  EXPECT_FALSE(
-      m.Decide(Gamma<T>(T(1)), {T(4), T(300), T(0.04), 100, T(0), 0}).identified[kMmoModelA]);
+  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0), 100, T(0), 0}));
+  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0.2), 100, T(0), 0}));
+  EXPECT_TRUE(NamesA<T>(m, {T(4), T(4), T(0.04), 100, T(0), 0}));
+  EXPECT_FALSE(NamesA<T>(m, {T(4), T(300), T(0.04), 100, T(0), 0}));
   // A step within the bound stays a disturbance: U's residual 0.03 cm per sample, A's 0.
   const OneStepMmo<T> small = ConstantStepPaths(T(0.03), 40);
-  EXPECT_TRUE(
-      small.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0.04), 100, T(0), 0}).identified[kMmoModelA]);
-  EXPECT_FALSE(
-      small.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100, T(0), 0}).identified[kMmoModelA]);
+  EXPECT_TRUE(NamesA<T>(small, {T(4), T(0), T(0.04), 100, T(0), 0}));
+  EXPECT_FALSE(NamesA<T>(small, {T(4), T(4), T(0.04), 100, T(0), 0}));
 }
 
 // C's departure known to +-rho: the level departs from U's path by 0.1 cm per sample, C predicts
@@ -152,13 +155,10 @@ TYPED_TEST(OneStepMmoTest, TheFreeStepAllowsForTheModelsErrorOnTheLoopsMoves) {
     const T r[kMmoNumModels] = {T(0), T(3), e_u - move, e_u};
     m.Add(r, 100);
   }
-  const MmoDecision<T> plain = m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100, T(0), 0});
-  EXPECT_TRUE(plain.identified[kMmoModelA]);
-  const MmoDecision<T> tolerant = m.Decide(Gamma<T>(T(1)), {T(4), T(4), T(0.04), 100, T(0.25), 0});
-  EXPECT_FALSE(tolerant.identified[kMmoModelA]);
+  EXPECT_TRUE(NamesA<T>(m, {T(4), T(4), T(0.04), 100, T(0), 0}));
+  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0.04), 100, T(0.25), 0}));
   // Without the disturbance test A is named either way.
-  EXPECT_TRUE(
-      m.Decide(Gamma<T>(T(1)), {T(4), T(0), T(0.04), 100, T(0.25), 0}).identified[kMmoModelA]);
+  EXPECT_TRUE(NamesA<T>(m, {T(4), T(0), T(0.04), 100, T(0.25), 0}));
 }
 
 TYPED_TEST(OneStepMmoTest, TheHorizonEndsThePath) {
