@@ -744,6 +744,22 @@ TEST(FdiOneStepTest, RefiningTheChangeTimeNamesAStuckOpenValveTheFirstKneeMissed
   }
 }
 
+// Scenario 1331 of the default campaign: the u1 loop is lost at 334 s while F_ACT is still up
+// from a set point step 86 s before, so the one-step paths were already running from that change.
+// The loss restarts them from itself (the change is known), and the controller failure is named.
+TEST(FdiOneStepTest, ALoopLostWhileThePathsRunRestartsThemFromTheLoss) {
+  const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
+  const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, 1331));
+  const FdiConfig variant = LoadFdiConfig("models/fdi-variants/one-step-robust-predictors.json");
+  const HostFactory factory(&TheFdi().set, variant);
+  const std::unique_ptr<LoopFdi> fdi = factory.Make(true);
+  const FdiRunSummary sum = RunFdiScenario(s, fdi.get(), FdiRunOptions{});
+  ASSERT_GE(sum.detection_s, 0.0);
+  EXPECT_LT(sum.detection_s, 334.0);  // F_ACT from before the fault
+  EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kControllerFailure);
+  EXPECT_LE(sum.alarm_s, 334.0 + 10.0);
+}
+
 TEST(FdiCalibrationTest, TheCommittedVariantsAreFixedPointsOfTheCalibration) {
   std::size_t seen = 0;
   for (const fs::directory_entry& e : fs::directory_iterator("models/fdi-variants")) {

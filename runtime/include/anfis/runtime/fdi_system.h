@@ -56,10 +56,12 @@
 // MMOs start; MmoForm::kOneStep replaces the free-run copies by one-step predictions of each MMO's
 // observer under A, B, C and U since that change, tested as paths (one_step_mmo.h; at F_ACT at
 // most bias_samples + 4 x W predictions per MMO, bounded by the rewind), restarted when the
-// detector rises again after a quiet window. Both predict from the FDI's ring of past samples,
-// with each slot's one-step predictor where FdiTables::predictors gives one (a model trained for
-// one-step accuracy: docs/fdi.md) and the observer's own table otherwise. Neither runs (and the
-// residual output is 0) unless selected.
+// detector rises again after a quiet window or once they have reached their horizon, from the
+// loss of the u1 loop when it is lost while they run, and, with refine_samples R, on each of the
+// R samples after the start where the detector's change time has moved. Both predict from the FDI's
+// ring of past samples, with each slot's one-step predictor where FdiTables::predictors gives one
+// (a model trained for one-step accuracy: docs/fdi.md) and the observer's own table otherwise.
+// Neither runs (and the residual output is 0) unless selected.
 //
 // Reconfiguration, eq. (24): when an actuator alarm is confirmed (and reconfiguration is enabled),
 // u1 stops (0 %), the interlock isolates CV1, and h3 passes to the u2 state feedback with integral
@@ -535,12 +537,16 @@ class FdiSystem {
       }
     } else if (mmo_active_) {
       if (one_step_mmo) {
-        // A new change while the paths run (the detector quiet for a whole window since they
-        // started, then above its threshold again): the paths restart from it, so a fault that
-        // follows a disturbance is tested from its own onset.
+        // A new change while the paths run (the detector above its threshold after a whole
+        // quiet window, or once the paths have reached their horizon and see nothing new): the
+        // paths restart from it, so a fault that follows a disturbance is tested from its own
+        // onset. The loss of the u1 loop restarts them from that loss.
         const bool above = z > params_.actuator.eta_a_threshold;
-        if (above && os_quiet_samples_ >= params_.one_step.window_samples &&
-            params_.detection == DetectionFunction::kOneStep) {
+        const bool stale = os_since_ >= params_.one_step_mmo.horizon_samples;
+        if (out.loop_lost && !os_loop_lost_) {
+          StartOneStepMmo(true);
+        } else if (above && (os_quiet_samples_ >= params_.one_step.window_samples || stale) &&
+                   params_.detection == DetectionFunction::kOneStep) {
           StartOneStepMmo(false);
         } else if (os_refine_left_ > 0) {
           // The change time as the detector now sees it (a few samples of the fault tell the
@@ -754,6 +760,7 @@ class FdiSystem {
     f_act_samples_ = 0;
     os_quiet_samples_ = 0;
     // The loop was last alive `since_loop_ok_` samples back: the change is there (and known).
+    os_loop_lost_ = loop_lost_at_start;
     os_refine_left_ = loop_lost_at_start || params_.detection != DetectionFunction::kOneStep
                           ? 0u
                           : params_.one_step_mmo.refine_samples;
@@ -958,6 +965,7 @@ class FdiSystem {
   std::uint32_t os_since_ = 0;                // samples since the change (one-step form)
   std::uint32_t os_quiet_samples_ = 0;        // samples the detector has been below threshold
   std::uint32_t os_refine_left_ = 0;          // samples left to re-estimate the change time
+  bool os_loop_lost_ = false;                 // the paths started at the loss of the u1 loop
   std::uint32_t f_act_samples_ = 0;           // samples with F_ACT on and no alarm, saturating
   std::uint32_t since_low_ = 0;               // samples since the detection function was quiet
   std::uint32_t since_loop_ok_ = 0;           // samples since the u1 loop current was alive
