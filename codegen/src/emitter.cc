@@ -304,8 +304,8 @@ EmitSummary EmitFdi(const FdiObserverSet& observers, const FdiConfig& config,
   // configuration changes the banner.
   std::uint64_t hash = Fnv1a64(DumpJson(FdiConfigJson(config)));
   for (std::size_t s = 0; s < 6; ++s) hash = Fnv1a64(ModelToJson(observers.model(s)), hash);
-  // The predictors the configuration uses (Tables() refuses a missing one; so does this).
-  (void)observers.Tables(config);
+  // The predictors the configuration uses.
+  observers.RequirePredictors(config);
   for (const int slot : config.one_step_predictors) {
     const auto s = static_cast<std::size_t>(slot);
     hash = Fnv1a64(ModelToJson(observers.model(6 + s)), hash);

@@ -313,16 +313,15 @@ std::string FileFingerprint(const std::string& path) { return Fingerprint(ReadFi
 
 std::string ModelsFingerprint(const std::string& models_dir) {
   std::string all;
-  for (const std::string& name : FdiObserverNames()) {
-    const std::string bytes = ReadFile(models_dir + "/" + name + ".json");
-    all += name + ":" + std::to_string(bytes.size()) + ":" + bytes;
-  }
-  // The one-step predictors (FdiObserverSet), when present: a new one changes the fingerprint.
-  for (const std::string& name : FdiObserverNames()) {
-    const std::string path = models_dir + "/" + kOneStepPredictorDir + "/" + name + ".json";
-    if (!std::filesystem::exists(path)) continue;
-    const std::string bytes = ReadFile(path);
-    all += "one-step/" + name + ":" + std::to_string(bytes.size()) + ":" + bytes;
+  // The observers, then the one-step predictors present (FdiObserverSet): a new one changes it.
+  const std::string predictors = std::string(kOneStepPredictorDir) + "/";
+  for (const std::string& folder : {std::string(), predictors}) {
+    for (const std::string& name : FdiObserverNames()) {
+      const std::string path = models_dir + "/" + folder + name + ".json";
+      if (!folder.empty() && !std::filesystem::exists(path)) continue;
+      const std::string bytes = ReadFile(path);
+      all += folder + name + ":" + std::to_string(bytes.size()) + ":" + bytes;
+    }
   }
   return Fingerprint(all);
 }

@@ -177,19 +177,24 @@ void FdiObserverSet::Add(size_t entry, size_t s, AnfisModel model, const std::st
   }
 }
 
-runtime::FdiTables<double> FdiObserverSet::Tables(const FdiConfig& config) const {
-  runtime::FdiTables<double> t{};
-  for (size_t s = 0; s < 6; ++s) t.observers[s] = tables_[s].get();
+void FdiObserverSet::RequirePredictors(const FdiConfig& config) const {
   for (size_t k = 0; k < config.one_step_predictors.size(); ++k) {
     const auto s = static_cast<size_t>(config.one_step_predictors[k]);
-    if (!has_predictor(s)) {
-      throw Error(config.source + ": /one_step_predictors/" + std::to_string(k),
-                  FdiObserverNames()[s] + " has no one-step predictor" +
-                      (predictor_dir_.empty() ? std::string()
-                                              : " (" + predictor_dir_ + "/" +
-                                                    FdiObserverNames()[s] + ".json not found)"));
-    }
-    t.predictors[s] = tables_[6 + s].get();
+    if (has_predictor(s)) continue;
+    throw Error(config.source + ": /one_step_predictors/" + std::to_string(k),
+                FdiObserverNames()[s] + " has no one-step predictor" +
+                    (predictor_dir_.empty() ? std::string()
+                                            : " (" + predictor_dir_ + "/" + FdiObserverNames()[s] +
+                                                  ".json not found)"));
+  }
+}
+
+runtime::FdiTables<double> FdiObserverSet::Tables(const FdiConfig& config) const {
+  RequirePredictors(config);
+  runtime::FdiTables<double> t{};
+  for (size_t s = 0; s < 6; ++s) t.observers[s] = tables_[s].get();
+  for (const int slot : config.one_step_predictors) {
+    t.predictors[slot] = tables_[6 + static_cast<size_t>(slot)].get();
   }
   t.params = config.params;
   return t;

@@ -134,6 +134,12 @@ bool ObserverTableFits(const ObserverTable<T>& table) {
   return IsFinite(table.band_min) && IsFinite(table.band_max) && table.band_min < table.band_max;
 }
 
+// v clamped to `table`'s band.
+template <typename T>
+T ObserverClamp(const ObserverTable<T>& table, T v) {
+  return v < table.band_min ? table.band_min : (v > table.band_max ? table.band_max : v);
+}
+
 // The largest lag of `table`'s regressors.
 template <typename T>
 std::size_t ObserverMaxLag(const ObserverTable<T>& table) {
@@ -180,15 +186,12 @@ ObserverStatus ObserverPredict(const ObserverTable<T>& table,
       table.reciprocals.inv_widths != nullptr
           ? SugenoEvaluateFast(model, table.reciprocals, x, workspace, &out)
           : SugenoEvaluate(model, x, workspace, &out);
-  const auto clamp = [&table](T v) {
-    return v < table.band_min ? table.band_min : (v > table.band_max ? table.band_max : v);
-  };
   if (forward != SugenoStatus::kOk || !IsFinite(out)) {
-    *y = IsFinite(newest) ? clamp(newest) : fallback;
+    *y = IsFinite(newest) ? ObserverClamp(table, newest) : fallback;
     return ObserverStatus::kHeld;
   }
   if (out < table.band_min || out > table.band_max) {
-    *y = clamp(out);
+    *y = ObserverClamp(table, out);
     return ObserverStatus::kSaturated;
   }
   *y = out;
@@ -322,9 +325,7 @@ class DedicatedObserver {
   }
 
  private:
-  T Clamp(T v) const {
-    return v < table_->band_min ? table_->band_min : (v > table_->band_max ? table_->band_max : v);
-  }
+  T Clamp(T v) const { return ObserverClamp(*table_, v); }
 
   // Advances the ring to a new sample holding `signals`; the first sample fills the whole ring.
   void Append(const T signals[kNumObserverSignals]) {

@@ -411,16 +411,9 @@ class FdiSystem {
       // that eq. (17) compares every estimate with the level it estimates. The twins and MMO
       // copies are copies of these observers and take no table of their own.
       const ObserverTable<T>* table = tables.observers[s];
-      if (!ObserverFitsSlot(table, s) ||
-          !ObserverTableIsFor(*table, ObserverSlotState(s) + 1, ObserverSlotSensor(s) + 1) ||
-          !observers_[s].Bind(table)) {
-        return FdiInitStatus::kBadObserver;
-      }
       const ObserverTable<T>* predictor = tables.predictors[s];
-      if (predictor != nullptr &&
-          (!ObserverFitsSlot(predictor, s) ||
-           !ObserverTableIsFor(*predictor, ObserverSlotState(s) + 1, ObserverSlotSensor(s) + 1) ||
-           !ObserverTableFits<T, Capacity>(*predictor))) {
+      if (!TableFitsSlot(table, s) || !observers_[s].Bind(table) ||
+          (predictor != nullptr && !TableFitsSlot(predictor, s))) {
         return FdiInitStatus::kBadObserver;
       }
       predictors_[s] = predictor != nullptr ? predictor : table;
@@ -638,6 +631,12 @@ class FdiSystem {
 
   // The observer in `slot` must estimate the slot's state from the slot's sensor only (plus u and
   // itself), and read u1/u2 with a lag of at least one sample.
+  // A table for slot `slot`: its inputs (ObserverFitsSlot), its x_ij and this build's capacity.
+  static bool TableFitsSlot(const ObserverTable<T>* table, std::size_t slot) {
+    return ObserverFitsSlot(table, slot) &&
+           ObserverTableIsFor(*table, ObserverSlotState(slot) + 1, ObserverSlotSensor(slot) + 1) &&
+           ObserverTableFits<T, Capacity>(*table);
+  }
   static bool ObserverFitsSlot(const ObserverTable<T>* table, std::size_t slot) {
     if (table == nullptr || table->regressors == nullptr) return false;
     const int sensor = ObserverSlotSensor(slot);

@@ -79,6 +79,8 @@ class FdiObserverSet {
   // The FDI tables over these observers, the predictors the configuration names (an Error at
   // /one_step_predictors/k when one is missing) and the configuration's parameters.
   runtime::FdiTables<double> Tables(const FdiConfig& config) const;
+  // That Error, when the configuration names a predictor this set lacks.
+  void RequirePredictors(const FdiConfig& config) const;
 
  private:
   FdiObserverSet() = default;
