@@ -727,11 +727,16 @@ class FdiSystem {
   static constexpr std::size_t kHistory = Observer::kHistory;
 
   // Pointers to the signals of ring sample `back` and the kMaxLag samples before it (the oldest
-  // stored one repeated where the ring does not reach: the steady-state start).
+  // one within reach repeated where the ring does not reach: the steady-state start). The reach
+  // is the configured rewind, not the ring's capacity, so that a build with a longer ring (the
+  // host's) reads what the generated code reads.
   void HistoryAt(std::size_t back, const T* (&h)[kHistory]) const {
+    const std::size_t stored = ring_count_ - 1;
+    const std::size_t oldest =
+        params_.mmo_rewind_samples < stored ? params_.mmo_rewind_samples : stored;
     for (std::size_t lag = 0; lag < kHistory; ++lag) {
       std::size_t b = back + lag;
-      if (b + 1 > ring_count_) b = ring_count_ - 1;
+      if (b > oldest) b = oldest;
       h[lag] = RingAt(b);
     }
   }
@@ -781,7 +786,7 @@ class FdiSystem {
     for (int i = 0; i < 3; ++i) {
       const int state = ObserverSlotState(params_.mmo_observer[i]);
       // The valve position at the change: the u1 of the interval before it.
-      const std::size_t before = change + 1 < ring_count_ ? change + 1 : change;
+      const std::size_t before = change + 1 <= reach ? change + 1 : change;
       frozen_u1_[i] = RingAt(before)[static_cast<std::size_t>(ObserverSignal::kU1)];
       // Bias and anchor in one pass over the residuals e_j of the actual-input prediction of
       // samples tau - j, j = 0 ... n - 1: b = S_n / n with S_j = sum_{l < j} e_l, and the path
