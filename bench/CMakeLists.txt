@@ -13,7 +13,8 @@ anfis_target_defaults(anfis_bench_trainer)
 # FDI step benchmark (fdi_bench.cc): the generated code (double and float, emitted here from
 # models/ by the anfis binary), the interpreter and the ideal loop, side by side.
 set(_fdi_gen ${CMAKE_CURRENT_BINARY_DIR}/fdi_generated)
-file(GLOB _fdi_models ${PROJECT_SOURCE_DIR}/models/observers/x*.json)
+file(GLOB _fdi_models ${PROJECT_SOURCE_DIR}/models/observers/x*.json
+  ${PROJECT_SOURCE_DIR}/models/observers/one-step/x*.json)
 add_custom_command(
   OUTPUT ${_fdi_gen}/fdi_tables.h ${_fdi_gen}/fdi.cc ${_fdi_gen}/float_fdi_tables.h
          ${_fdi_gen}/float_fdi.cc

@@ -1,12 +1,15 @@
-// Cost of one FdiSystem::Step() (issue 4 section 4): the whole generated FDI (six dedicated
-// observers, twelve MMO copies running, the three twins, the decision logic and the control law)
-// against (a) the generic interpreter (the same runtime templates over the JSON models through
-// anfis::HostFdiSystem, tables behind pointers into std::vector storage, capacity for any model)
-// and (b) a hand-written ideal loop that evaluates the same rules of the same 6 + 12 + 3 observer
-// evaluations with one exp() per rule and nothing else (no log-space normalisation, no clamping,
-// no lag ring, no logic). Run from the repository root; inputs come from a closed-loop run of
-// models/scenarios/fdi/fdi-stuck-at-maximum.json with the FDI in the loop, stepped until the
-// MMOs are active, so the timed steps are the worst case (all 21 observer evaluations).
+// Cost of one FdiSystem::Step() (issue 4 section 4): the whole generated FDI of models/fdi.json
+// (the one-step forms: six dedicated observers, the detector's two one-step predictions, the
+// three MMOs' one-step predictions under four hypotheses, the decision logic and the control
+// law) and the generic interpreter on the same configuration (the same runtime templates over
+// the JSON models through anfis::HostFdiSystem, tables behind pointers into std::vector storage,
+// capacity for any model); beside them the interpreter on the free-run variant
+// (models/fdi-variants/free-run.json: six dedicated observers, twelve MMO copies running, the
+// three twins) and a hand-written ideal loop of that variant's 6 + 12 + 3 observer evaluations
+// with one exp() per rule and nothing else (no log-space normalisation, no clamping, no lag ring,
+// no logic). Run from the repository root; inputs come from a closed-loop run of
+// models/scenarios/fdi/fdi-stuck-at-maximum.json with the committed FDI in the loop, stepped
+// until its MMOs are active, so the timed steps are those with every path running.
 // Counters: ns per step; the static footprint of the generated tables; sizeof the FDI object.
 #include <benchmark/benchmark.h>
 
@@ -28,10 +31,11 @@
   (sizeof(ns::k##X##MfKinds) + sizeof(ns::k##X##MfParams) + sizeof(ns::k##X##Offsets) +      \
    sizeof(ns::k##X##Scales) + sizeof(ns::k##X##Consequents) + sizeof(ns::k##X##Regressors) + \
    sizeof(ns::k##X##InvScales) + sizeof(ns::k##X##InvWidths) + sizeof(ns::k##X))
-#define ANFIS_FDI_TABLE_BYTES(ns)                                              \
-  (ANFIS_OBSERVER_TABLE_BYTES(ns, X12) + ANFIS_OBSERVER_TABLE_BYTES(ns, X13) + \
-   ANFIS_OBSERVER_TABLE_BYTES(ns, X21) + ANFIS_OBSERVER_TABLE_BYTES(ns, X23) + \
-   ANFIS_OBSERVER_TABLE_BYTES(ns, X31) + ANFIS_OBSERVER_TABLE_BYTES(ns, X32) + \
+#define ANFIS_FDI_TABLE_BYTES(ns)                                                            \
+  (ANFIS_OBSERVER_TABLE_BYTES(ns, X12) + ANFIS_OBSERVER_TABLE_BYTES(ns, X13) +               \
+   ANFIS_OBSERVER_TABLE_BYTES(ns, X21) + ANFIS_OBSERVER_TABLE_BYTES(ns, X23) +               \
+   ANFIS_OBSERVER_TABLE_BYTES(ns, X31) + ANFIS_OBSERVER_TABLE_BYTES(ns, X32) +               \
+   ANFIS_OBSERVER_TABLE_BYTES(ns, X12OneStep) + ANFIS_OBSERVER_TABLE_BYTES(ns, X13OneStep) + \
    sizeof(ns::kFdiTables))
 
 namespace {
@@ -86,9 +90,9 @@ Host* LoadHost(const char* fdi_path) {
   return host;
 }
 
-// The one-step forms (docs/fdi.md, "At the noise limit"), timed on the same recording.
-Host& TheOneStepHost() {
-  static Host* h = LoadHost("models/fdi-variants/one-step.json");
+// The paper's decision forms on free-running copies (docs/fdi.md), timed on the same recording.
+Host& TheFreeRunHost() {
+  static Host* h = LoadHost("models/fdi-variants/free-run.json");
   return *h;
 }
 
@@ -164,18 +168,18 @@ void BM_Interpreter(benchmark::State& state) {
 }
 BENCHMARK(BM_Interpreter);
 
-// The interpreter with the one-step detection and MMOs, fed the same samples as BM_Interpreter
-// (from the first sample at which the default FDI's MMOs run).
-void BM_InterpreterOneStep(benchmark::State& state) {
+// The interpreter with the free-run variant, fed the same samples as BM_Interpreter (from the
+// first sample at which the committed FDI's MMOs run).
+void BM_InterpreterFreeRun(benchmark::State& state) {
   auto fdi = std::make_unique<anfis::HostFdiSystem>();
-  TimeSteps(state, fdi.get(), TheOneStepHost().tables);
+  TimeSteps(state, fdi.get(), TheFreeRunHost().tables);
 }
-BENCHMARK(BM_InterpreterOneStep);
+BENCHMARK(BM_InterpreterFreeRun);
 
 // The ideal loop: per observer evaluation, for each rule r: s_r = sum_i ((z_i - c_ri) /
 // sigma_ri)^2, w_r = exp(-s_r / 2), f_r = sum_i p_ri z_i + q_r; y = sum w f / sum w. The regressors
 // are taken from a fixed vector (no lag ring) and the 21 evaluations per sample are those of the
-// active FDI.
+// free-run variant with its MMOs active.
 struct IdealObserver {
   std::size_t n = 0, rules = 0;
   std::vector<double> offset, scale, c, sigma_inv, p;  // c, sigma_inv: [rules][n], p: [rules][n+1]

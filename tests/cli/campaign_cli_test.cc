@@ -92,17 +92,15 @@ TEST_F(CampaignCliTest, TheGeneratedDoubleCodeGivesTheInterpretersResults) {
   EXPECT_EQ(f.exit_code, 0) << f.err;
 }
 
-// --fdi runs another configuration under the same spec (here a one-step variant with one-step
-// predictors, docs/fdi.md): the results say so, and its generated double code still gives the
-// interpreter's records.
+// --fdi runs another configuration under the same spec (here the free-run variant, docs/fdi.md):
+// the results say so, and its generated double code still gives the interpreter's records.
 TEST_F(CampaignCliTest, AnotherFdiConfigurationRunsAndItsGeneratedCodeAgrees) {
-  const std::string spec = std::string("campaign --spec ") + kTiny +
-                           " -q -j 2 --fdi models/fdi-variants/one-step-robust-predictors.json";
+  const std::string spec =
+      std::string("campaign --spec ") + kTiny + " -q -j 2 --fdi models/fdi-variants/free-run.json";
   const CliOutcome host = Anfis(spec + " -o " + Path("host.jsonl"));
   ASSERT_EQ(host.exit_code, 0) << host.err;
   const std::string text = ReadFile(Path("host.jsonl"));
-  EXPECT_NE(text.find("--fdi models/fdi-variants/one-step-robust-predictors.json"),
-            std::string::npos);
+  EXPECT_NE(text.find("--fdi models/fdi-variants/free-run.json"), std::string::npos);
   ASSERT_EQ(
       Anfis(std::string("campaign --spec ") + kTiny + " -q -j 2 -o " + Path("d.jsonl")).exit_code,
       0);

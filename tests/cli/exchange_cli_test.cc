@@ -91,9 +91,7 @@ TEST_F(ExchangeCliTest, FllNeedsTheRegressorsSpelledOut) {
 
 TEST_F(ExchangeCliTest, ImportedObserverGoesThroughEmit) {
   fs::create_directories(Path("models"));
-  for (const char* x : {"x12", "x13", "x21", "x23", "x31", "x32"}) {
-    fs::copy_file(std::string("models/observers/") + x + ".json", Path("models/") + x + ".json");
-  }
+  fs::copy("models/observers", Path("models"), fs::copy_options::recursive);
   ASSERT_EQ(Anfis("export models/observers/x31.json -q -o " + Path("x31.fis")).exit_code, 0);
   ASSERT_EQ(
       Anfis("import " + Path("x31.fis") + " -q -o " + Path("models/x31.json") + " --observer h3_cm")

@@ -47,11 +47,25 @@ std::array<AnfisModel, 6> CopyModels(const FdiObserverSet& set) {
   return m;
 }
 
-FdiObserverSet FromModels(std::array<AnfisModel, 6> models, const FdiConfig& c) {
+// `models` as the six observers, no one-step predictor.
+FdiObserverSet ObserversOnly(std::array<AnfisModel, 6> models, const FdiConfig& c) {
   std::array<std::string, 6> sources;
   for (std::size_t s = 0; s < 6; ++s) sources[s] = "memory/" + FdiObserverNames()[s];
   return FdiObserverSet::FromModels(std::move(models), sources, c.sample_time_s, c.band_min_cm,
                                     c.band_max_cm);
+}
+
+// `models` as the six observers, with the committed one-step predictors (which the default
+// configuration names).
+FdiObserverSet FromModels(std::array<AnfisModel, 6> models, const FdiConfig& c) {
+  FdiObserverSet set = ObserversOnly(std::move(models), c);
+  const FdiObserverSet committed = LoadSet(c);
+  for (std::size_t s = 0; s < 6; ++s) {
+    if (!committed.has_predictor(s)) continue;
+    set.AddPredictor(s, committed.model(6 + s), committed.source(6 + s), c.sample_time_s,
+                     c.band_min_cm, c.band_max_cm);
+  }
+  return set;
 }
 
 const std::string& FileText(const EmitSummary& sum, const std::string& name) {
@@ -227,11 +241,8 @@ TEST_F(EmitterTest, IdenticalInputsGiveIdenticalBytesWhereverTheyLie) {
   // The same files copied to another folder: paths must not leak into the output.
   const fs::path copy =
       fs::temp_directory_path() / ("anfis_codegen_copy_" + std::to_string(::getpid()));
-  fs::create_directories(copy / "observers");
-  for (const std::string& name : FdiObserverNames()) {
-    fs::copy_file(std::string(kModels) + "/" + name + ".json",
-                  copy / "observers" / (name + ".json"));
-  }
+  fs::create_directories(copy);
+  fs::copy(kModels, copy / "observers", fs::copy_options::recursive);
   fs::copy_file(kFdi, copy / "fdi.json");
   const FdiConfig moved_config = LoadFdiConfig((copy / "fdi.json").string());
   const EmitSummary c = EmitFdi(LoadSet(moved_config, (copy / "observers").string()), moved_config);
@@ -300,10 +311,11 @@ TEST_F(EmitterTest, ChangedModelOrConfigurationChangesTheHash) {
   EXPECT_NE(renamed.files[0].contents.find("namespace fw::fdi {"), std::string::npos);
 }
 
-// A configuration naming one-step predictors emits their tables beside the observers' and points
-// FdiTables::predictors at them; the predictors are inputs of the hash; a missing one is an error.
+// The default configuration names one-step predictors: it emits their tables beside the
+// observers' and points FdiTables::predictors at them; the predictors are inputs of the hash; a
+// missing one is an error.
 TEST_F(EmitterTest, OneStepPredictorsAreEmittedAndHashed) {
-  const FdiConfig variant = LoadFdiConfig("models/fdi-variants/one-step-robust-predictors.json");
+  const FdiConfig variant = LoadFdiConfig(kFdi);
   const EmitSummary with = EmitFdi(set_, variant);
   const std::string& h = FileText(with, "fdi_tables.h");
   EXPECT_NE(h.find("ObserverTable<Scalar> kX12OneStep = {"), std::string::npos);
@@ -324,9 +336,9 @@ TEST_F(EmitterTest, OneStepPredictorsAreEmittedAndHashed) {
   other.AddPredictor(runtime::kX12, std::move(changed), "memory/x12", variant.sample_time_s,
                      variant.band_min_cm, variant.band_max_cm);
   EXPECT_NE(EmitFdi(other, variant).input_hash, with.input_hash);
-  // Observers without predictors (FromModels) under the variant: refused at the pointer.
+  // Observers without predictors under the variant: refused at the pointer.
   try {
-    (void)EmitFdi(FromModels(CopyModels(set_), variant), variant);
+    (void)EmitFdi(ObserversOnly(CopyModels(set_), variant), variant);
     ADD_FAILURE() << "emitted without the predictors";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("/one_step_predictors/0"), std::string::npos) << e.what();
@@ -387,6 +399,8 @@ TEST_F(EmitterTest, EveryDoubleLiteralIsTheJsonValueBitForBit) {
   collect(collect, nlohmann::json::parse(ReadFile(kFdi)));
   for (const std::string& name : FdiObserverNames()) {
     collect(collect, nlohmann::json::parse(ReadFile(std::string(kModels) + "/" + name + ".json")));
+    const fs::path predictor = fs::path(kModels) / kOneStepPredictorDir / (name + ".json");
+    if (fs::exists(predictor)) collect(collect, nlohmann::json::parse(ReadFile(predictor)));
   }
   std::string code;  // the text without its comments (the banner's version is no literal)
   for (std::size_t pos = 0; pos < text.size();) {
@@ -482,8 +496,11 @@ TEST_F(EmitterTest, GridModelsEmitMfCountsBellKindsAndTheirCapacity) {
   }
   const std::size_t n23 = set_.model(runtime::kX23).num_inputs();
   const std::size_t n12 = set_.model(runtime::kX12).num_inputs();
-  const std::string text =
-      FileText(EmitFdi(FromModels(std::move(models), config_), config_), "fdi_tables.h");
+  // The observers alone: the capacity below is theirs (the predictors have their own shapes).
+  FdiConfig no_predictors = config_;
+  no_predictors.one_step_predictors.clear();
+  const std::string text = FileText(
+      EmitFdi(ObserversOnly(std::move(models), no_predictors), no_predictors), "fdi_tables.h");
   const std::vector<std::string> counts = ArrayLiterals(text, "kX23MfCounts");
   ASSERT_EQ(counts.size(), n23);
   EXPECT_EQ(counts[0], "3u");

@@ -271,15 +271,18 @@ TEST(GeneratedTables, CapacityIsTheLargestObserverAndEveryTableFits) {
   EXPECT_EQ(fdi.Init(anfis_fdi::kFdiTables, h, 30.0, 10.0), runtime::FdiInitStatus::kOk);
 }
 
-// sizeof of every generated array and table; the emitter's EmitSummary::table_bytes must agree.
+// sizeof of every generated array and table (the six observers and the one-step predictors the
+// committed configuration names); the emitter's EmitSummary::table_bytes must agree.
 #define ANFIS_OBSERVER_BYTES(ns, id)                                                   \
   (sizeof(ns::id##MfKinds) + sizeof(ns::id##MfParams) + sizeof(ns::id##Offsets) +      \
    sizeof(ns::id##Scales) + sizeof(ns::id##Consequents) + sizeof(ns::id##Regressors) + \
    sizeof(ns::id##InvScales) + sizeof(ns::id##InvWidths) + sizeof(ns::id))
-#define ANFIS_FDI_BYTES(ns)                                          \
-  (ANFIS_OBSERVER_BYTES(ns, kX12) + ANFIS_OBSERVER_BYTES(ns, kX13) + \
-   ANFIS_OBSERVER_BYTES(ns, kX21) + ANFIS_OBSERVER_BYTES(ns, kX23) + \
-   ANFIS_OBSERVER_BYTES(ns, kX31) + ANFIS_OBSERVER_BYTES(ns, kX32) + sizeof(ns::kFdiTables))
+#define ANFIS_FDI_BYTES(ns)                                                        \
+  (ANFIS_OBSERVER_BYTES(ns, kX12) + ANFIS_OBSERVER_BYTES(ns, kX13) +               \
+   ANFIS_OBSERVER_BYTES(ns, kX21) + ANFIS_OBSERVER_BYTES(ns, kX23) +               \
+   ANFIS_OBSERVER_BYTES(ns, kX31) + ANFIS_OBSERVER_BYTES(ns, kX32) +               \
+   ANFIS_OBSERVER_BYTES(ns, kX12OneStep) + ANFIS_OBSERVER_BYTES(ns, kX13OneStep) + \
+   sizeof(ns::kFdiTables))
 
 TEST(GeneratedTables, StaticFootprintIsWhatTheEmitterReports) {
   const std::size_t double_bytes = ANFIS_FDI_BYTES(anfis_fdi);

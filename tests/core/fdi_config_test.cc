@@ -155,16 +155,21 @@ TEST(FdiConfigTest, NonDefaultConfigRoundTrips) {
   EXPECT_NE(text, DumpJson(FdiConfigJson(LoadFdiConfig(kCommitted))));
 }
 
-// The variant that names one-step predictors keeps them through a round trip, byte for byte.
+// The committed configuration names one-step predictors and keeps them through a round trip,
+// byte for byte.
 TEST(FdiConfigTest, OneStepPredictorsRoundTrip) {
-  const char* path = "models/fdi-variants/one-step-robust-predictors.json";
+  const char* path = kCommitted;
   const FdiConfig c = LoadFdiConfig(path);
   EXPECT_EQ(c.one_step_predictors, (std::vector<int>{runtime::kX12, runtime::kX13}));
   const std::string text = DumpJson(FdiConfigJson(c));
   EXPECT_EQ(text, ReadFile(path));
   EXPECT_EQ(ParseFdiConfig(text, "back.json").one_step_predictors, c.one_step_predictors);
-  // Not written when empty: the committed configuration has no such key.
-  EXPECT_EQ(ReadFile(kCommitted).find("one_step_predictors"), std::string::npos);
+  // Not written when empty: the free-run variant has no such key.
+  FdiConfig none = c;
+  none.one_step_predictors.clear();
+  EXPECT_EQ(DumpJson(FdiConfigJson(none)).find("one_step_predictors"), std::string::npos);
+  EXPECT_EQ(ReadFile("models/fdi-variants/free-run.json").find("one_step_predictors"),
+            std::string::npos);
 }
 
 TEST(FdiConfigTest, SaveWritesTheCanonicalForm) {
@@ -301,8 +306,11 @@ TEST(FdiConfigTest, BadInputNamesTheJsonPointer) {
       {"calibration not an object", [](ordered_json* j) { (*j)["calibration"] = 3; },
        "/calibration", "object"},
       {"one-step predictors without a one-step form",
-       [](ordered_json* j) { (*j)["one_step_predictors"] = {"x12"}; }, "/one_step_predictors",
-       "one-step forms only"},
+       [](ordered_json* j) {
+         (*j)["actuator_detection"]["function"] = "tank1_residual";
+         (*j)["mmo"]["form"] = "free_run";
+       },
+       "/one_step_predictors", "one-step forms only"},
       {"unknown one-step predictor",
        [](ordered_json* j) {
          (*j)["actuator_detection"]["function"] = "one_step";

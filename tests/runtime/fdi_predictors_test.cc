@@ -3,7 +3,7 @@
 // predictor changes nothing; with the committed predictors (models/observers/one-step, trained by
 // models/predictors.json) the one-step residual is h1 less the mean of their series-parallel
 // predictions, sample for sample; and Init refuses a predictor of another x_ij. Also the host
-// side: models/fdi-variants/one-step-robust-predictors.json names them, FdiObserverSet finds them,
+// side: models/fdi.json names them, FdiObserverSet finds them,
 // and a configuration naming a predictor the models folder lacks is refused at its JSON pointer.
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ using runtime::FdiOutput;
 using runtime::FdiTables;
 using runtime::ObserverSignal;
 
-constexpr char kVariant[] = "models/fdi-variants/one-step-robust-predictors.json";
+constexpr char kVariant[] = "models/fdi.json";
 
 struct Variant {
   FdiConfig config = LoadFdiConfig(kVariant);

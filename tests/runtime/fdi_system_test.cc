@@ -43,12 +43,16 @@ using runtime::FdiTables;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The committed FDI, loaded once: six JSON models and the configuration.
+// The committed FDI, loaded once: six JSON models, their one-step predictors and the
+// configuration; beside it the free-run variant (the paper's decision forms), whose own
+// mechanisms (the f_U modes of eq. (20), the rewind, the separation) some tests below pin.
 struct Committed {
   FdiConfig config = LoadFdiConfig("models/fdi.json");
+  FdiConfig free_run = LoadFdiConfig("models/fdi-variants/free-run.json");
   FdiObserverSet set = FdiObserverSet::Load("models/observers", config.sample_time_s,
                                             config.band_min_cm, config.band_max_cm);
   FdiTables<double> Tables() const { return set.Tables(config); }
+  FdiTables<double> FreeRunTables() const { return set.Tables(free_run); }
 };
 const Committed& TheFdi() {
   static const Committed* const fdi = new Committed();  // never destroyed: used by every test
@@ -90,8 +94,11 @@ struct LoopRun {
   }
 };
 
-LoopRun RunLoop(const plant::Scenario& scenario, const Edit& edit = {}) {
-  FdiTables<double> tables = TheFdi().Tables();
+enum class Form { kCommitted, kFreeRun };
+
+LoopRun RunLoop(const plant::Scenario& scenario, const Edit& edit = {},
+                Form form = Form::kCommitted) {
+  FdiTables<double> tables = form == Form::kFreeRun ? TheFdi().FreeRunTables() : TheFdi().Tables();
   if (edit) edit(&tables.params);
   RecordingFdi fdi(tables);
   LoopRun run;
@@ -460,24 +467,32 @@ TEST(FdiSystemLoopTest, LiveZeroMakesTheControllerFailureDecidable) {
   EXPECT_GT(k_lost, k_fault);
   EXPECT_LE(k_lost, k_fault + TheFdi().config.params.live_zero.persistence + 1);
 
-  const LoopRun without =
-      RunLoop(s, [](FdiParameters<double>* p) { p->live_zero_enabled = false; });
-  for (std::size_t k = 0; k < without.out.size(); ++k) {
-    ASSERT_NE(without.out[k].candidate, ActuatorFault::kControllerFailure) << k;
-    ASSERT_NE(without.out[k].alarm, ActuatorFault::kControllerFailure) << k;
-    ASSERT_FALSE(without.out[k].loop_lost) << k;
+  const Edit no_live_zero = [](FdiParameters<double>* p) { p->live_zero_enabled = false; };
+  for (const Form form : {Form::kCommitted, Form::kFreeRun}) {
+    SCOPED_TRACE(form == Form::kFreeRun ? "free run" : "committed");
+    const LoopRun without = RunLoop(s, no_live_zero, form);
+    for (std::size_t k = 0; k < without.out.size(); ++k) {
+      ASSERT_NE(without.out[k].candidate, ActuatorFault::kControllerFailure) << k;
+      ASSERT_NE(without.out[k].alarm, ActuatorFault::kControllerFailure) << k;
+      ASSERT_FALSE(without.out[k].loop_lost) << k;
+    }
+    // Measured: closed loop makes it worse than ambiguous. Nothing reconfigures and h3 is lost.
+    // The free-run residuals of eq. (17) stay below the detection threshold, so F_ACT never
+    // rises; the one-step detection sees the change, but A (u1 = 0 %) and U are the same
+    // hypothesis, and no alarm follows.
+    EXPECT_EQ(without.summary.alarm, ActuatorFault::kNone);
+    if (form == Form::kFreeRun) {
+      EXPECT_LT(without.summary.detection_s, 0);
+    }
+    EXPECT_LT(without.summary.reconfigured_s, 0);
+    EXPECT_GT(without.summary.iae_h3_cm_s, 10 * with.summary.iae_h3_cm_s);
   }
-  // Measured: closed loop makes it worse than ambiguous. The residuals of eq. (17) stay below
-  // the detection threshold, so F_ACT never rises, nothing reconfigures and h3 is lost.
-  EXPECT_EQ(without.summary.alarm, ActuatorFault::kNone);
-  EXPECT_LT(without.summary.detection_s, 0);
-  EXPECT_LT(without.summary.reconfigured_s, 0);
-  EXPECT_GT(without.summary.iae_h3_cm_s, 10 * with.summary.iae_h3_cm_s);
 }
 
 // ---- f_U of eq. (20): the paper prints |x_A - x_U|, the residual mode uses |x - x_U|.
 //
-// Measured on stuck at maximum (models/fdi.json of this writing): both modes raise the alarm,
+// Measured on stuck at maximum (the free-run form, models/fdi-variants/free-run.json, of this
+// writing; the one-step MMOs have no f_U mode): both modes raise the alarm,
 // and at the same sample. The MMOs identify B within a few samples of F_ACT, while the u1 loop
 // still commands about 30 %, so x_U is still apart from x_A. What the paper's form cannot do is
 // keep information once u1 is 0 % (here after the hand-over, or when the loop closes the valve
@@ -486,9 +501,9 @@ TEST(FdiSystemLoopTest, LiveZeroMakesTheControllerFailureDecidable) {
 // the residual |x - x_U| keeps measuring the plant.
 TEST(FdiSystemLoopTest, PaperFuCarriesNoInformationOnceU1IsZero) {
   const plant::Scenario s = FdiScenario("stuck-at-maximum");
-  const LoopRun residual = RunLoop(s);
-  const LoopRun paper =
-      RunLoop(s, [](FdiParameters<double>* p) { p->fu_mode = runtime::FuMode::kPaper; });
+  const LoopRun residual = RunLoop(s, {}, Form::kFreeRun);
+  const LoopRun paper = RunLoop(
+      s, [](FdiParameters<double>* p) { p->fu_mode = runtime::FuMode::kPaper; }, Form::kFreeRun);
   EXPECT_EQ(residual.summary.alarm, ActuatorFault::kStuckAtMaximum);
   EXPECT_EQ(paper.summary.alarm, ActuatorFault::kStuckAtMaximum);
   EXPECT_EQ(paper.summary.detection_s, residual.summary.detection_s);  // the MMOs do not feed it
@@ -499,7 +514,7 @@ TEST(FdiSystemLoopTest, PaperFuCarriesNoInformationOnceU1IsZero) {
   ASSERT_EQ(paper.summary.alarm_s, residual.summary.alarm_s) << "compare at the same sample";
   const std::size_t k = SampleAt(paper.summary.alarm_s) + 100;
   ASSERT_LT(k, paper.out.size());
-  const auto& gamma = TheFdi().config.params.mmo_thresholds;
+  const auto& gamma = TheFdi().free_run.params.mmo_thresholds;
   double paper_sum = 0, residual_sum = 0;
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(paper.out[k].u1_cmd_pct, 0.0);
@@ -510,7 +525,8 @@ TEST(FdiSystemLoopTest, PaperFuCarriesNoInformationOnceU1IsZero) {
   EXPECT_GT(residual_sum, 10 * paper_sum);
 }
 
-// ---- The MMO rewind. Without it (W = 0) the four copies start from the dedicated observer at
+// ---- The MMO rewind of the free-run MMOs (the one-step MMOs start from the estimated change
+// time instead). Without it (W = 0) the four copies start from the dedicated observer at
 // F_ACT, so every error function is 0 there by construction; with W they replay from the onset
 // of the fault and are already apart when F_ACT rises.
 //
@@ -522,7 +538,7 @@ TEST(FdiSystemLoopTest, PaperFuCarriesNoInformationOnceU1IsZero) {
 // their thresholds, in the MMOs the confirmation needs, and the alarm comes no later; without
 // it stuck at minimum and stuck at maximum are not identified at all.
 TEST(FdiSystemLoopTest, RewindSeparatesTheModels) {
-  const runtime::FdiParameters<double>& config = TheFdi().config.params;
+  const runtime::FdiParameters<double>& config = TheFdi().free_run.params;
   const std::uint32_t w = config.mmo_rewind_samples;
   ASSERT_GT(w, 0u);
   const int required = static_cast<int>(
@@ -538,8 +554,8 @@ TEST(FdiSystemLoopTest, RewindSeparatesTheModels) {
         p->reconfigure_on_alarm = false;
       };
     };
-    const LoopRun none = RunLoop(s, edit_for(0));
-    const LoopRun rewound = RunLoop(s, edit_for(w));
+    const LoopRun none = RunLoop(s, edit_for(0), Form::kFreeRun);
+    const LoopRun rewound = RunLoop(s, edit_for(w), Form::kFreeRun);
     ASSERT_GT(none.summary.detection_s, 0);
     ASSERT_EQ(none.summary.detection_s, rewound.summary.detection_s);
     const std::size_t k_det = SampleAt(none.summary.detection_s);
@@ -639,16 +655,17 @@ TEST(FdiSystemLoopTest, DisturbanceReArmsBeforeALaterFault) {
   EXPECT_LT(k_again, SampleAt(run.summary.alarm_s));
 }
 
-// ---- Identification by separation (mmo_separation_cm): A or B is identified as soon as every
+// ---- Identification by separation (mmo_separation_cm, the free-run MMOs; the one-step MMOs
+// separate by a likelihood ratio, one_step_mmo_test.cc): A or B is identified as soon as every
 // other model is that much worse, before the others cross their thresholds of eq. (22). C keeps
 // the thresholds (a tank-1 drain that opens while u1 moves looks like a valve frozen then).
 TEST(FdiSystemLoopTest, SeparationIdentifiesTheExtremesEarlier) {
-  ASSERT_GT(TheFdi().config.params.mmo_separation_cm, 0.0);
+  ASSERT_GT(TheFdi().free_run.params.mmo_separation_cm, 0.0);
   const Edit no_separation = [](FdiParameters<double>* p) { p->mmo_separation_cm = 0; };
   for (const FaultCase& f : kFaults) {
     SCOPED_TRACE(f.scenario);
-    const LoopRun with = RunLoop(FdiScenario(f.scenario));
-    const LoopRun without = RunLoop(FdiScenario(f.scenario), no_separation);
+    const LoopRun with = RunLoop(FdiScenario(f.scenario), {}, Form::kFreeRun);
+    const LoopRun without = RunLoop(FdiScenario(f.scenario), no_separation, Form::kFreeRun);
     EXPECT_EQ(with.summary.alarm, f.alarm);
     EXPECT_EQ(without.summary.alarm, f.alarm);
     EXPECT_EQ(with.summary.detection_s, without.summary.detection_s);  // F_ACT is not touched
@@ -693,28 +710,38 @@ TEST(FdiSystemLoopTest, SetPointStepDuringACompensatedDrainRaisesNoAlarm) {
   for (const std::uint64_t seed : {4101u, 4102u, 4103u}) {
     SCOPED_TRACE(seed);
     s.sim.seed = seed;
-    const LoopRun run = RunLoop(s);
-    // The situation arose: the MMOs were running, C unrejected by the move, at the step.
+    // The situation arose in the free-run form: the MMOs were running, C unrejected by the
+    // move, at the step.
+    const LoopRun run = RunLoop(s, {}, Form::kFreeRun);
     ASSERT_TRUE(run.out[1139].f_act);
     ASSERT_TRUE(run.out[1140].mmo_active);
-    EXPECT_EQ(run.summary.alarm, ActuatorFault::kNone)
-        << validation::ActuatorFaultName(run.summary.alarm) << " at " << run.summary.alarm_s;
-    EXPECT_EQ(run.summary.sensor_alarm, -1);
+    for (const LoopRun& r : {run, RunLoop(s)}) {
+      EXPECT_EQ(r.summary.alarm, ActuatorFault::kNone)
+          << validation::ActuatorFaultName(r.summary.alarm) << " at " << r.summary.alarm_s;
+      EXPECT_EQ(r.summary.sensor_alarm, -1);
+    }
   }
 }
 
-// The limit of an FDI that sees only the levels and u1: a tank-1 drain that opens with a set
-// point step makes the loop raise u1 while the drain takes the extra inflow away, which is what a
-// valve stuck at that moment looks like. This pins the known false alarm (docs/fdi.md): if the
-// logic ever tells the two apart, the documentation must change with it.
+// The limit of the free-run FDI: a tank-1 drain that opens with a set point step makes the loop
+// raise u1 while the drain takes the extra inflow away, which is what a valve stuck at that
+// moment looks like to observers running free. This pins its known false alarm (docs/fdi.md).
+// The committed one-step form tells the two apart: the drain is a flow step within
+// disturbance_max_cm, and the loop's moves reach tank 1 as a healthy valve's do.
 TEST(FdiSystemLoopTest, DrainAtASetPointStepLooksLikeAStuckValve) {
   plant::Scenario s = TankOneDrainScenario(900, {{0, 19}, {300, 22}}, 300);
   s.sim.seed = 4201;
-  const LoopRun run = RunLoop(s);
+  const LoopRun run = RunLoop(s, {}, Form::kFreeRun);
   EXPECT_EQ(run.summary.alarm, ActuatorFault::kStuckAtLastPosition)
       << validation::ActuatorFaultName(run.summary.alarm);
   EXPECT_GT(run.summary.alarm_s, 300);
   EXPECT_LT(run.summary.alarm_s, 360);
+  const LoopRun committed = RunLoop(s);
+  EXPECT_GT(committed.summary.detection_s, 300);
+  EXPECT_EQ(committed.summary.alarm, ActuatorFault::kNone)
+      << validation::ActuatorFaultName(committed.summary.alarm) << " at "
+      << committed.summary.alarm_s;
+  EXPECT_EQ(committed.summary.sensor_alarm, -1);
 }
 
 // ---- Zero heap and finite outputs.
@@ -843,28 +870,33 @@ struct FloatFdi {
   std::vector<std::unique_ptr<Observer>> observers;
   FdiTables<float> tables{};
 
+  // A float copy of `src`, owned here.
+  const runtime::ObserverTable<float>* Convert(const runtime::ObserverTable<double>& src) {
+    const runtime::SugenoView<double>& v = src.model;
+    auto o = std::make_unique<Observer>();
+    std::size_t mfs = runtime::SugenoNumMfs(v);
+    auto copy = [](const double* p, std::size_t n) { return std::vector<float>(p, p + n); };
+    o->params = copy(v.mf_params, mfs * runtime::kMembershipParamStride);
+    o->offsets = copy(v.input_offsets, v.num_inputs);
+    o->scales = copy(v.input_scales, v.num_inputs);
+    o->consequents =
+        copy(v.consequents, v.num_rules * runtime::SugenoConsequentStride(v.num_inputs));
+    o->table.model = {v.partition,       v.num_inputs,     v.num_rules,
+                      v.mf_counts,       v.mf_kinds,       o->params.data(),
+                      o->offsets.data(), o->scales.data(), o->consequents.data()};
+    o->table.regressors = src.regressors;
+    o->table.band_min = float(src.band_min);
+    o->table.band_max = float(src.band_max);
+    o->table.state = src.state;
+    o->table.sensor = src.sensor;
+    observers.push_back(std::move(o));
+    return &observers.back()->table;
+  }
+
   explicit FloatFdi(const FdiTables<double>& d) {
     for (std::size_t s = 0; s < runtime::kNumObserverSlots; ++s) {
-      const runtime::ObserverTable<double>& src = *d.observers[s];
-      const runtime::SugenoView<double>& v = src.model;
-      auto o = std::make_unique<Observer>();
-      std::size_t mfs = runtime::SugenoNumMfs(v);
-      auto copy = [](const double* p, std::size_t n) { return std::vector<float>(p, p + n); };
-      o->params = copy(v.mf_params, mfs * runtime::kMembershipParamStride);
-      o->offsets = copy(v.input_offsets, v.num_inputs);
-      o->scales = copy(v.input_scales, v.num_inputs);
-      o->consequents =
-          copy(v.consequents, v.num_rules * runtime::SugenoConsequentStride(v.num_inputs));
-      o->table.model = {v.partition,       v.num_inputs,     v.num_rules,
-                        v.mf_counts,       v.mf_kinds,       o->params.data(),
-                        o->offsets.data(), o->scales.data(), o->consequents.data()};
-      o->table.regressors = src.regressors;
-      o->table.band_min = float(src.band_min);
-      o->table.band_max = float(src.band_max);
-      o->table.state = src.state;
-      o->table.sensor = src.sensor;
-      tables.observers[s] = &o->table;
-      observers.push_back(std::move(o));
+      tables.observers[s] = Convert(*d.observers[s]);
+      tables.predictors[s] = d.predictors[s] != nullptr ? Convert(*d.predictors[s]) : nullptr;
     }
     // Every parameter by the field list (fdi_fields.h), so none is forgotten.
     for (const runtime::FdiParamField& f : runtime::kFdiParamFields) {

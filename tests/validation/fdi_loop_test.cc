@@ -57,11 +57,15 @@ class HostFactory : public LoopFdiFactory, public CalibrationFdiFactory {
   FdiConfig config_;
 };
 
+// The committed FDI (models/fdi.json, the one-step forms) and the free-run variant (the paper's
+// decision forms, models/fdi-variants/free-run.json), whose calibration rule some tests pin.
 struct Committed {
   FdiConfig config = LoadFdiConfig("models/fdi.json");
+  FdiConfig free_run = LoadFdiConfig("models/fdi-variants/free-run.json");
   FdiObserverSet set = FdiObserverSet::Load("models/observers", config.sample_time_s,
                                             config.band_min_cm, config.band_max_cm);
   HostFactory factory{&set, config};
+  HostFactory free_run_factory{&set, free_run};
 };
 const Committed& TheFdi() {
   static const Committed* const fdi = new Committed();  // shared by every test, never destroyed
@@ -221,19 +225,29 @@ TEST(FdiLoopTest, SummaryTimesAreConsistentWithTheTrace) {
   }
 }
 
+// The one-step detection may rise on a fault-free run (its threshold is a stated false-alarm
+// rate, the MMOs reject the change); the free-run detection stays below its threshold.
 TEST(FdiLoopTest, FaultFreeRunHasNoTimes) {
   const plant::Scenario s = plant::LoadScenario("models/scenarios/fdi/fdi-no-fault.json");
-  const FdiRunSummary w = RunWith(s, true);
-  EXPECT_EQ(w.fault, plant::ValveFault::kNone);
-  EXPECT_EQ(w.fault_at_s, -1);
-  EXPECT_EQ(w.alarm, ActuatorFault::kNone);
-  EXPECT_EQ(w.alarm_s, -1);
-  EXPECT_EQ(w.reconfigured_s, -1);
-  EXPECT_EQ(w.sensor_alarm, -1);
-  EXPECT_EQ(w.false_alarms, 0);
-  EXPECT_EQ(w.iae_from_s, 0);
-  EXPECT_LT(w.max_detection_fault_free, TheFdi().config.params.actuator.eta_a_threshold);
-  EXPECT_GT(w.max_detection_fault_free, 0);
+  const Committed* c = &TheFdi();
+  for (const HostFactory* f : {&c->factory, &c->free_run_factory}) {
+    SCOPED_TRACE(f == &c->factory ? "committed" : "free run");
+    const std::unique_ptr<LoopFdi> fdi = f->Make(true);
+    const FdiRunSummary w = RunFdiScenario(s, fdi.get());
+    EXPECT_EQ(w.fault, plant::ValveFault::kNone);
+    EXPECT_EQ(w.fault_at_s, -1);
+    EXPECT_EQ(w.alarm, ActuatorFault::kNone);
+    EXPECT_EQ(w.alarm_s, -1);
+    EXPECT_EQ(w.reconfigured_s, -1);
+    EXPECT_EQ(w.sensor_alarm, -1);
+    EXPECT_EQ(w.false_alarms, 0);
+    EXPECT_EQ(w.iae_from_s, 0);
+    EXPECT_GT(w.max_detection_fault_free, 0);
+    if (f == &c->free_run_factory) {
+      EXPECT_LT(w.max_detection_fault_free, c->free_run.params.actuator.eta_a_threshold);
+      EXPECT_EQ(w.detection_s, -1);
+    }
+  }
 }
 
 // Eq. (24) is what keeps h3 at its set point once CV1 fails.
@@ -634,8 +648,9 @@ TEST(FdiCalibrationTest, SettingsErrors) {
 
 const char* const kLetters[4] = {"A", "B", "C", "U"};
 
+// The calibration rule of the free-run form (the one-step forms' rule: the test after next).
 TEST(FdiCalibrationTest, DeterministicFollowsItsRuleAndReproducesTheCommittedFile) {
-  const FdiConfig& start = TheFdi().config;
+  const FdiConfig& start = TheFdi().free_run;
   const FdiCalibrationSettings settings = FdiCalibrationSettings::FromConfig(start);
   const FdiCalibrationSummary first = CalibrateFdi(start, settings, TheFdi().factory);
   const FdiCalibrationSummary second = CalibrateFdi(start, settings, TheFdi().factory);
@@ -708,12 +723,12 @@ TEST(FdiCalibrationTest, DeterministicFollowsItsRuleAndReproducesTheCommittedFil
   }
 
   // `anfis calibrate` wrote the committed file: it is the fixed point of its own settings.
-  EXPECT_EQ(text, ReadFile("models/fdi.json"))
-      << "models/fdi.json is stale: run anfis calibrate --fdi models/fdi.json";
+  EXPECT_EQ(text, ReadFile("models/fdi-variants/free-run.json"))
+      << "stale: run anfis calibrate --fdi models/fdi-variants/free-run.json";
 }
 
-// The committed variants of the FDI (models/fdi-variants/, measured in docs/fdi.md) are what
-// `anfis calibrate` writes from their own settings, like models/fdi.json.
+// The committed FDI and its variants (models/fdi-variants/, measured in docs/fdi.md) are what
+// `anfis calibrate` writes from their own settings.
 // Scenario 17 of the default campaign (a valve stuck open at 394 s on a rig with 0.073 cm of
 // sensor noise): at F_ACT, three samples after the onset, the detector's knee lies ten samples
 // before the onset, and B's path, replayed from there, starts above its threshold and never
@@ -722,7 +737,7 @@ TEST(FdiCalibrationTest, DeterministicFollowsItsRuleAndReproducesTheCommittedFil
 TEST(FdiOneStepTest, RefiningTheChangeTimeNamesAStuckOpenValveTheFirstKneeMissed) {
   const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
   const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, 17));
-  const FdiConfig variant = LoadFdiConfig("models/fdi-variants/one-step-robust-predictors.json");
+  const FdiConfig& variant = TheFdi().config;
   ASSERT_GT(variant.params.one_step_mmo.refine_samples, 0u);
   const FdiObserverSet& set = TheFdi().set;
   for (const std::uint32_t refine : {0u, variant.params.one_step_mmo.refine_samples}) {
@@ -750,7 +765,7 @@ TEST(FdiOneStepTest, RefiningTheChangeTimeNamesAStuckOpenValveTheFirstKneeMissed
 TEST(FdiOneStepTest, ALoopLostWhileThePathsRunRestartsThemFromTheLoss) {
   const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
   const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, 1331));
-  const FdiConfig variant = LoadFdiConfig("models/fdi-variants/one-step-robust-predictors.json");
+  const FdiConfig& variant = TheFdi().config;
   const HostFactory factory(&TheFdi().set, variant);
   const std::unique_ptr<LoopFdi> fdi = factory.Make(true);
   const FdiRunSummary sum = RunFdiScenario(s, fdi.get(), FdiRunOptions{});
@@ -761,27 +776,28 @@ TEST(FdiOneStepTest, ALoopLostWhileThePathsRunRestartsThemFromTheLoss) {
 }
 
 TEST(FdiCalibrationTest, TheCommittedVariantsAreFixedPointsOfTheCalibration) {
-  std::size_t seen = 0;
+  std::vector<fs::path> files = {"models/fdi.json"};
   for (const fs::directory_entry& e : fs::directory_iterator("models/fdi-variants")) {
-    if (e.path().extension() != ".json") continue;
-    ++seen;
-    SCOPED_TRACE(e.path().string());
-    const FdiConfig start = LoadFdiConfig(e.path().string());
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  }
+  for (const fs::path& f : files) {
+    SCOPED_TRACE(f.string());
+    const FdiConfig start = LoadFdiConfig(f.string());
     const FdiCalibrationSummary cal =
         CalibrateFdi(start, FdiCalibrationSettings::FromConfig(start), TheFdi().factory);
-    EXPECT_EQ(DumpJson(FdiConfigJson(cal.config)), ReadFile(e.path().string()))
-        << "stale: run anfis calibrate --fdi " << e.path().string();
+    EXPECT_EQ(DumpJson(FdiConfigJson(cal.config)), ReadFile(f.string()))
+        << "stale: run anfis calibrate --fdi " << f.string();
   }
-  EXPECT_EQ(seen, 4u);
+  EXPECT_EQ(files.size(), 5u);
 }
 
 // The one-step forms (docs/fdi.md, "At the noise limit: the one-step forms"): the
 // calibration fits the one-step noise (the 0.05 cm sensor noise of two readings, sqrt(2) x 0.05,
 // plus a small model drift), sets the detection threshold from the stated false-alarm
-// probability alone, and the calibrated FDI detects and identifies each paper fault, sooner than
-// the committed default.
+// probability alone, and the calibrated FDI, started from the free-run variant with the one-step
+// forms switched on, detects and identifies each paper fault sooner than the free-run form.
 TEST(FdiCalibrationTest, OneStepFormsFollowTheStatedRateAndIdentifyEachFault) {
-  FdiConfig start = TheFdi().config;
+  FdiConfig start = TheFdi().free_run;
   start.params.detection = runtime::DetectionFunction::kOneStep;
   start.params.actuator.persistence = 1;
   start.params.one_step.window_samples = 30;
@@ -809,7 +825,7 @@ TEST(FdiCalibrationTest, OneStepFormsFollowTheStatedRateAndIdentifyEachFault) {
     SCOPED_TRACE(kFaultScenarios[r]);
     const plant::Scenario s = plant::LoadScenario(kFaultScenarios[r]);
     const FdiRunSummary fast = RunFdiScenario(s, one_step.Make(true).get());
-    const FdiRunSummary paper = RunFdiScenario(s, TheFdi().factory.Make(true).get());
+    const FdiRunSummary paper = RunFdiScenario(s, TheFdi().free_run_factory.Make(true).get());
     EXPECT_EQ(fast.alarm, expected[r]);
     EXPECT_EQ(fast.false_alarms, 0);
     ASSERT_GT(fast.alarm_s, 0);
