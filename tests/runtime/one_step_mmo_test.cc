@@ -83,6 +83,35 @@ TYPED_TEST(OneStepMmoTest, CloseHypothesesStayUndecided) {
   EXPECT_TRUE(NamesA<T>(m, {T(1), T(0), T(0), 100, T(0), 0}));
 }
 
+// A closed and a fully open valve both within Gamma: the one that explains the level worse by
+// the separation is out (b), which is all the confirmation reads after a loss of the loop. A's
+// residual is 0, B's 0.02 cm per sample: after 10 samples L(B : A) = 0.0004 x 385 / 0.005 =
+// 30.8: B is out although A is not yet identified (C, 0.01 cm per sample, is within
+// L(C : A) = 7.7 of it); C is not tested against A by this rule.
+TYPED_TEST(OneStepMmoTest, TheWorseOfAAndBIsOutByTheSeparation) {
+  using T = TypeParam;
+  OneStepMmo<T> m;
+  m.Start(T(0), T(0), T(0.0025));
+  for (int k = 0; k < 10; ++k) {
+    const T r[kMmoNumModels] = {T(0), T(0.02), T(0.01), T(0.5)};
+    m.Add(r, 100);
+  }
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100, T(0), 0});
+  EXPECT_NEAR(d.f[kMmoModelB], 0.02 * std::sqrt(385.0 / 10.0), 1e-5);  // within Gamma
+  EXPECT_FALSE(d.b[kMmoModelA]);
+  EXPECT_TRUE(d.b[kMmoModelB]);
+  EXPECT_FALSE(d.b[kMmoModelC]);           // C is not tested against A by this rule
+  EXPECT_FALSE(d.identified[kMmoModelA]);  // C is within the separation of A
+  // Below the separation both stay in.
+  const MmoDecision<T> e = m.Decide(Gamma<T>(T(1)), {T(40), T(0), T(0), 100, T(0), 0});
+  EXPECT_FALSE(e.b[kMmoModelA]);
+  EXPECT_FALSE(e.b[kMmoModelB]);
+  // B beyond its Gamma is out by eq. (22) alone; A stays in.
+  const MmoDecision<T> g = m.Decide({T(1), T(0.01), T(1), T(1)}, {T(40), T(0), T(0), 100, T(0), 0});
+  EXPECT_FALSE(g.b[kMmoModelA]);
+  EXPECT_TRUE(g.b[kMmoModelB]);
+}
+
 TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) {
   using T = TypeParam;
   // U's residual is a constant 0.1 cm per sample (a free step fits it exactly); A's is 0: A

@@ -20,9 +20,14 @@
 // | C's error, its difference known to +-rho (cm^2) | SSE_C = min_{|s| <= rho} sum_m (E_C(m) - c - s D_C(m))^2 (rho = 0: the plain sum) | - |
 // | free step G (cm^2) | SSE_G = min_{|d| <= d_max, |s| <= rho} sum_m (E_U(m) - c - d m - s D_C(m))^2: a constant flow change (a drain or inflow) of at most d_max, the loop's moves since tau known to +-rho | - |
 // | log-likelihood ratio | L(Y : X) = (SSE_Y - SSE_X) / (2 sigma^2), sigma^2 the variance of a reading | - |
+// | rejection, eq. (22) | b_X = f_X > Gamma_X; b_B also when L(B : A) >= separation_llr (b_A when L(A : B) >=) | MmoDecision::b |
 // clang-format on
 //
-// Eq. (22): b_X = 1 when f_X > Gamma_X (X does not explain the level). Eq. (21) becomes a test
+// Eq. (22): b_X = 1 when f_X > Gamma_X (X does not explain the level); of A and B, when both
+// explain it, the worse is out too once L(worse : better) >= separation_llr (after a loss of the
+// u1 loop the confirmation reads only b_A and b_B: U is A there, and a valve closing with its lag
+// leaves A an offset that a Gamma calibrated on another lag may not hold for long; docs/fdi.md).
+// The identification below is the same with or without that rule. Eq. (21) becomes a test
 // between the hypotheses: X in {A, B, C} is identified when b_X = 0, L(Y : X) >= separation_llr
 // for every other Y in {A, B, C, U}, and L(G : X) >= disturbance_llr. A stuck valve and a
 // disturbance of the same size in tank 1 give the same levels until the loop moves u1 (under the
@@ -146,6 +151,14 @@ class OneStepMmo {
     d.valid = d.valid && IsFinite(c.u1_move_tolerance);
     if (!d.valid) return d;
     const T two_var = T(2) * variance_;
+    // A closed and a fully open valve: one is out once the other explains the level better by
+    // the separation (what the confirmation reads after a loss of the loop, where U is A).
+    const bool a_explains = !d.b[kMmoModelA], b_explains = !d.b[kMmoModelB];
+    if (b_explains && a_explains) {
+      const T llr_b = (sse[kMmoModelB] - sse[kMmoModelA]) / two_var;
+      d.b[kMmoModelB] = llr_b >= c.separation_llr;
+      d.b[kMmoModelA] = -llr_b >= c.separation_llr;
+    }
     const T sse_g = FreeStepError(c.disturbance_max_cm, c.u1_move_tolerance);
     for (int x = kMmoModelA; x <= kMmoModelC; ++x) {
       bool out = !d.b[x];
