@@ -629,14 +629,14 @@ class FdiSystem {
     sample[static_cast<std::size_t>(ObserverSignal::kU2)] = u2;
   }
 
-  // The observer in `slot` must estimate the slot's state from the slot's sensor only (plus u and
-  // itself), and read u1/u2 with a lag of at least one sample.
   // A table for slot `slot`: its inputs (ObserverFitsSlot), its x_ij and this build's capacity.
   static bool TableFitsSlot(const ObserverTable<T>* table, std::size_t slot) {
     return ObserverFitsSlot(table, slot) &&
            ObserverTableIsFor(*table, ObserverSlotState(slot) + 1, ObserverSlotSensor(slot) + 1) &&
            ObserverTableFits<T, Capacity>(*table);
   }
+  // The observer in `slot` must estimate the slot's state from the slot's sensor only (plus u and
+  // itself), and read u1/u2 with a lag of at least one sample.
   static bool ObserverFitsSlot(const ObserverTable<T>* table, std::size_t slot) {
     if (table == nullptr || table->regressors == nullptr) return false;
     const int sensor = ObserverSlotSensor(slot);
@@ -726,14 +726,18 @@ class FdiSystem {
   // ---- The one-step form of the MMOs (one_step_mmo.h).
   static constexpr std::size_t kHistory = Observer::kHistory;
 
+  // How far back the one-step forms may read the ring: the samples stored, within the configured
+  // rewind (not the ring's capacity, so that a build with a longer ring, the host's, reads what
+  // the generated code reads and every build of a configuration decides alike).
+  std::size_t RingReach() const {
+    const std::size_t stored = ring_count_ > 0 ? ring_count_ - 1 : 0;
+    return params_.mmo_rewind_samples < stored ? params_.mmo_rewind_samples : stored;
+  }
+
   // Pointers to the signals of ring sample `back` and the kMaxLag samples before it (the oldest
-  // one within reach repeated where the ring does not reach: the steady-state start). The reach
-  // is the configured rewind, not the ring's capacity, so that a build with a longer ring (the
-  // host's) reads what the generated code reads.
+  // one within RingReach() repeated where they reach further: the steady-state start).
   void HistoryAt(std::size_t back, const T* (&h)[kHistory]) const {
-    const std::size_t stored = ring_count_ - 1;
-    const std::size_t oldest =
-        params_.mmo_rewind_samples < stored ? params_.mmo_rewind_samples : stored;
+    const std::size_t oldest = RingReach();
     for (std::size_t lag = 0; lag < kHistory; ++lag) {
       std::size_t b = back + lag;
       if (b > oldest) b = oldest;
@@ -773,11 +777,7 @@ class FdiSystem {
 
   // The paths from a change `change` samples back (see StartOneStepMmo).
   void BeginOneStepPaths(std::uint32_t change) {
-    // Within the configured rewind (not the ring's capacity, so that every build of the same
-    // configuration decides alike) and the samples stored.
-    const std::size_t newest_back = ring_count_ > 0 ? ring_count_ - 1 : 0;
-    const std::size_t reach =
-        params_.mmo_rewind_samples < newest_back ? params_.mmo_rewind_samples : newest_back;
+    const std::size_t reach = RingReach();
     if (change > reach) change = static_cast<std::uint32_t>(reach);
     os_since_ = change;
     onset_ref_cm_ = ring_ref_[(ring_head_ + kRing - change) % kRing];
