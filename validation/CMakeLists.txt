@@ -16,6 +16,7 @@ anfis_add_library(anfis_validation
     src/campaign_html.cc
     src/campaign_worst.cc
     src/noise_bound.cc
+    src/identification_bound.cc
     src/generated_fdi.cc
   DEPS anfis_plant_sim anfis_codegen anfis_report anfis_core anfis_runtime)
 find_package(Threads REQUIRED)

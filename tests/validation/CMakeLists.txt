@@ -32,3 +32,7 @@ set_tests_properties(campaign_ci_sharded_gnu_parallel PROPERTIES
 # The noise limit of detection: quantile, sigma, the signature's first crossing, campaign runs.
 anfis_add_test(validation_noise_bound_test SOURCES noise_bound_test.cc
   DEPS anfis_validation anfis_test_support)
+# The disturbance limit of identification: the largest drain, the separation from a bounded step,
+# the paper's scenarios (campaign runs: validation_noise_bound_test).
+anfis_add_test(validation_identification_bound_test SOURCES identification_bound_test.cc
+  DEPS anfis_validation anfis_test_support)

@@ -57,7 +57,9 @@ TEST(NoiseBoundTest, TheBoundIsTheFirstSampleTheSignatureReachesZSigma) {
   EXPECT_EQ(NoiseLimitedDelay(s, faulty, twin, 1e-7), 6);
 }
 
-TEST(NoiseBoundTest, CampaignRunsCarryTheirBound) {
+// Both bounds of every campaign run: the noise bound (here) and the identification bound
+// (identification_bound.h), the latter never after the alarm it was taken up to.
+TEST(NoiseBoundTest, CampaignRunsCarryTheirBounds) {
   const CampaignSpec spec = LoadCampaignSpec("tests/validation/data/tiny-campaign.json");
   const FdiConfig config = LoadFdiConfig(spec.fdi_path);
   const HostCampaignFdi fdi(FdiObserverSet::Load(spec.models_dir, config.sample_time_s,
@@ -65,7 +67,19 @@ TEST(NoiseBoundTest, CampaignRunsCarryTheirBound) {
                             config);
   CampaignRunOptions o;
   o.jobs = 2;
+  int separable = 0;
   for (const CampaignRecord& r : RunCampaign(spec, fdi, o)) {
+    if (r.day || !IsValveFault(r.fault)) {
+      EXPECT_EQ(r.identification_bound_s, -1) << r.index;
+    } else if (r.fault == CampaignFault::kControllerFailure) {
+      EXPECT_EQ(r.identification_bound_s, 1) << r.index;
+    } else if (r.identification_bound_s > 0) {
+      ++separable;
+      EXPECT_LE(r.identification_bound_s, 120) << r.index;
+      if (r.alarm_s >= 0) {
+        EXPECT_LE(r.onset_s + r.identification_bound_s, r.alarm_s) << r.index;
+      }
+    }
     if (r.day || r.fault == CampaignFault::kNone) {
       EXPECT_EQ(r.noise_bound_s, -1) << r.index;
     } else if (r.fault == CampaignFault::kControllerFailure) {
@@ -77,6 +91,7 @@ TEST(NoiseBoundTest, CampaignRunsCarryTheirBound) {
       EXPECT_LE(r.noise_bound_s, 20) << r.index;
     }
   }
+  EXPECT_GT(separable, 0);
 }
 
 // The figure: with 0.05 cm of noise, stuck at maximum at 150 s moves h1 by 0.27 cm

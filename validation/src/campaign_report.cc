@@ -40,6 +40,9 @@ void Finish(ClassFigures* c, const std::vector<double>& t_dt, const std::vector<
   c->alarm = Summarize(c->alarm_delays_s);
   c->noise_bound = Summarize(c->noise_bounds_s);
   c->delay_ratio = Summarize(c->delay_over_bound);
+  c->identification_bound = Summarize(c->identification_bounds_s);
+  c->identification_delay_ratio = Summarize(c->delay_over_identification_bound);
+  c->separable_identification_ci = WilsonInterval(c->separable_identified, c->separable);
   c->mean_t_dt_s = Mean(t_dt);
   c->mean_t_it_s = Mean(t_it);
   if (runs.empty()) return;
@@ -70,6 +73,17 @@ void Add(const CampaignRecord& r, ClassFigures* c, std::vector<double>* t_dt,
   if (r.noise_bound_s > 0) {
     c->noise_bounds_s.push_back(r.noise_bound_s);
     if (r.identified()) c->delay_over_bound.push_back((r.alarm_s - r.onset_s) / r.noise_bound_s);
+  }
+  if (r.identification_bound_s > 0) {
+    ++c->separable;
+    c->identification_bounds_s.push_back(r.identification_bound_s);
+    if (r.identified()) {
+      ++c->separable_identified;
+      c->delay_over_identification_bound.push_back((r.alarm_s - r.onset_s) /
+                                                   r.identification_bound_s);
+    }
+  } else if (r.identified() && IsValveFault(r.fault)) {
+    ++c->identified_before_bound;
   }
   if (r.t_dt_s >= 0) t_dt->push_back(r.t_dt_s);
   if (r.t_it_s >= 0) t_it->push_back(r.t_it_s);
@@ -293,6 +307,30 @@ std::string CampaignMarkdown(const CampaignFigures& f) {
                ratio(c.delay_ratio)});
   }
   s += nb.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
+
+  s +=
+      "## Against the disturbance limit\n\nThe delay at which an ideal test (the plant, the change "
+      "time and the healthy path known) tells the valve fault from every tank-1 drain or inflow "
+      "the rig can have, at " +
+      FormatShortest(f.noise_false_alarm_rate) +
+      " false alarms (docs/campaign.md, \"The disturbance limit\"), in s after the onset; the "
+      "separable runs (those where it is reached before the first alarm), how many of them are "
+      "identified correctly, and their alarm delay over the bound (median / p95 / max); "
+      "\"ahead\" counts the runs identified before the bound was reached.\n\n";
+  SummaryTable ib({{"class", SummaryTable::Align::kLeft},
+                   {"separable runs"},
+                   {"identified of them"},
+                   {"ahead"},
+                   {"identification bound (s)"},
+                   {"alarm delay / bound"}});
+  for (const ClassFigures& c : f.classes) {
+    if (!IsValveFault(c.fault)) continue;
+    ib.AddRow({CampaignFaultName(c.fault), std::to_string(c.separable),
+               Rate(c.separable_identified, c.separable, c.separable_identification_ci),
+               std::to_string(c.identified_before_bound), bound(c.identification_bound),
+               ratio(c.identification_delay_ratio)});
+  }
+  s += ib.FormatMarkdown(SummaryTable::MarkdownLayout::kCompact) + "\n";
 
   s += "## Correct identification by operating point\n\nThe fault runs by their h3 set point at "
        "t = 0, in four equal bands: identified / runs.\n\n";

@@ -136,6 +136,7 @@ CampaignRecord ParseRecord(const LineReader& r) {
   c.actuator_closeness = r.Number("actuator_closeness");
   c.sensor_closeness = r.Number("sensor_closeness");
   c.noise_bound_s = r.TimeOrNull("noise_bound_s");
+  c.identification_bound_s = r.TimeOrNull("identification_bound_s");
   return c;
 }
 
@@ -202,6 +203,7 @@ std::string CampaignRecordLine(const CampaignRecord& c) {
   j["actuator_closeness"] = c.actuator_closeness;
   j["sensor_closeness"] = c.sensor_closeness;
   j["noise_bound_s"] = Time(c.noise_bound_s);
+  j["identification_bound_s"] = Time(c.identification_bound_s);
   return j.dump() + "\n";
 }
 

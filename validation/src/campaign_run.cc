@@ -11,6 +11,7 @@
 
 #include "anfis/core/util/error.h"
 #include "anfis/runtime/fdi_decision.h"
+#include "anfis/validation/identification_bound.h"
 #include "anfis/validation/noise_bound.h"
 
 namespace anfis::validation {
@@ -126,6 +127,7 @@ class RecordObserver : public FdiSampleObserver {
 
   // The readings from the onset up to the first alarm (noise_bound.h).
   const std::vector<std::array<double, 3>>& readings() const { return readings_.readings(); }
+  const ReadingsRecorder& recorder() const { return readings_; }
 
   void Finish() {
     if (pre_samples_ > 0) {
@@ -264,6 +266,10 @@ CampaignRecord RunCampaignScenario(const CampaignSpec& spec, const CampaignDraw&
     std::unique_ptr<LoopFdi> twin_fdi = factory.Make(s.control.u2_held_pct);
     r.noise_bound_s = ScenarioNoiseBound(s, observer.readings(), twin_fdi.get(), options,
                                          spec.noise_false_alarm_rate);
+    const DisturbanceSpec& dist = spec.fault_runs.disturbance;
+    r.identification_bound_s = ScenarioIdentificationBound(
+        s, observer.recorder(), dist.probability > 0 ? dist.inflow_cm3_s.hi : 0,
+        spec.noise_false_alarm_rate);
   }
   r.reconfigured_s = sum.reconfigured_s;
   r.overflow = sum.overflowed;

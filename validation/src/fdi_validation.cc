@@ -8,6 +8,7 @@
 #include "anfis/core/util/json_cursor.h"
 #include "anfis/core/util/number_format.h"
 #include "anfis/report/junit.h"
+#include "anfis/validation/identification_bound.h"
 #include "anfis/validation/noise_bound.h"
 
 namespace anfis::validation {
@@ -142,6 +143,13 @@ ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory
       auto twin = factory.Make(true);
       r.noise_bound_s =
           ScenarioNoiseBound(run.scenario, readings.readings(), twin.get(), spec.run_options);
+      double inflow_max = 0;
+      for (const plant::ScenarioEvent& e : run.scenario.events) {
+        if (e.type == plant::EventType::kInflow && e.index == 0) {
+          inflow_max = std::max(inflow_max, e.q_cm3_s);
+        }
+      }
+      r.identification_bound_s = ScenarioIdentificationBound(run.scenario, readings, inflow_max);
     }
     r.failures = CheckRun(run, r.with_reconfiguration);
     sum.failures += static_cast<int>(r.failures.size());
@@ -208,6 +216,7 @@ std::string ValidationSummary::Table() const {
                       {"delay [s]"},
                       {"paper delay [s]"},
                       {"noise bound [s]"},
+                      {"identification bound [s]"},
                       {"reconfigured [s]"},
                       {"settled [s]"},
                       {"IAE h3 with / without reconf. [cm.s]"},
@@ -226,8 +235,8 @@ std::string ValidationSummary::Table() const {
          SensorName(w.sensor_alarm) +
              (w.sensor_alarm_s >= 0 ? " at " + Fixed(w.sensor_alarm_s, 0) + " s" : ""),
          Fixed(w.alarm_s, 0), Fixed(Delay(w, w.alarm_s), 0), Fixed(r.run->paper_alarm_delay_s, 0),
-         Fixed(r.noise_bound_s, 0), Fixed(w.reconfigured_s, 0), Fixed(w.settled_s, 0),
-         Fixed(w.iae_h3_cm_s, 0) + " / " + Fixed(wo.iae_h3_cm_s, 0),
+         Fixed(r.noise_bound_s, 0), Fixed(r.identification_bound_s, 0), Fixed(w.reconfigured_s, 0),
+         Fixed(w.settled_s, 0), Fixed(w.iae_h3_cm_s, 0) + " / " + Fixed(wo.iae_h3_cm_s, 0),
          Fixed(w.peak_levels_cm[0], 1) + "/" + Fixed(w.peak_levels_cm[1], 1) + "/" +
              Fixed(w.peak_levels_cm[2], 1),
          w.overflowed ? "yes" : "no", r.failures.empty() ? "pass" : "FAIL: " + r.failures[0]});

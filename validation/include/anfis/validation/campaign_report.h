@@ -43,6 +43,14 @@ struct ClassFigures {
   // alarm delay over the bound of the correctly identified ones.
   std::vector<double> noise_bounds_s, delay_over_bound;
   Distribution noise_bound, delay_ratio;
+  // Against the disturbance limit (identification_bound.h): the bound of the valve-fault runs
+  // where it is reached (the separable runs), how many of them are identified correctly (with a
+  // 95 % Wilson interval), the alarm delay over the bound of those, and the runs identified
+  // before the bound was reached (their alarm came before an ideal test could name the fault).
+  std::vector<double> identification_bounds_s, delay_over_identification_bound;
+  Distribution identification_bound, identification_delay_ratio;
+  int separable = 0, separable_identified = 0, identified_before_bound = 0;
+  Interval separable_identification_ci{0, 1};
 };
 
 // A row of the confusion matrix: the 4 valve faults, a sensor fault on L1-L3, none.

@@ -1,4 +1,4 @@
-// The results file of a campaign run (JSON lines, schema "anfis.campaign-results/1"): a header
+// The results file of a campaign run (JSON lines, schema "anfis.campaign-results/2"): a header
 // line naming the spec, the fingerprints of the spec, the observer models and the FDI
 // configuration, the FDI code that ran (interpreter or generated), the campaign's scenario count
 // and the shard; then one CampaignRecord per line in index order.
@@ -19,7 +19,7 @@
 
 namespace anfis::validation {
 
-inline constexpr char kCampaignResultsSchema[] = "anfis.campaign-results/1";
+inline constexpr char kCampaignResultsSchema[] = "anfis.campaign-results/2";
 
 struct CampaignResultsHeader {
   std::string spec;  // the spec's path as given (informative; the fingerprint decides)

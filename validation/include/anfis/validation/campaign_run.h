@@ -22,7 +22,9 @@
 //    such a sensor pattern / sensor persistence. Each is in [0, 2]; 2 means the alarm fired.
 //  - reconfiguration, overflow, settle time and IAE of h3 (FdiRunSummary);
 //  - noise_bound_s: the detection delay the sensor noise allows (noise_bound.h), from a second
-//    run of the scenario without its fault.
+//    run of the scenario without its fault; identification_bound_s: the delay a tank-1
+//    disturbance of the rig's size allows for naming a valve fault (identification_bound.h), from
+//    a third run without the fault, open loop along the faulty run's commands.
 #pragma once
 
 #include <cstdint>
@@ -88,6 +90,9 @@ struct CampaignRecord {
   // The delay the sensor noise allows (noise_bound.h), s after the onset; -1: not reached before
   // the first alarm, or no fault.
   double noise_bound_s = -1;
+  // The delay a tank-1 disturbance allows for naming a valve fault (identification_bound.h), s
+  // after the onset; -1: not reached before the first alarm, or no valve fault.
+  double identification_bound_s = -1;
 
   bool detected() const { return alarm != CampaignAlarm::kNone; }
   bool identified() const {

@@ -37,6 +37,10 @@ struct ValidationRunResult {
   // The delay the sensor noise allows after the first fault (noise_bound.h, alpha 1e-7), s; -1
   // without a fault or when not reached before the alarm.
   double noise_bound_s = -1;
+  // The delay a tank-1 disturbance of the rig's size allows for naming a valve fault
+  // (identification_bound.h, alpha 1e-7; the scenario's own inflows into tank 1 counted), s; -1
+  // without a valve fault or when not reached before the alarm.
+  double identification_bound_s = -1;
 };
 
 // One random day that raised an alarm. Times in s, -1 when that alarm did not happen.
