@@ -76,12 +76,15 @@ TEST(IdentificationBoundTest, ThePaperScenariosBounds) {
     const plant::Scenario s =
         plant::LoadScenario(std::string("models/scenarios/fdi/fdi-") + name + ".json");
     auto fdi = factory.Make(true);
-    ReadingsRecorder readings(FirstFaultOnset(s), s.sim.sample_time_s);
-    RunFdiScenario(s, fdi.get(), o, nullptr, &readings);
-    EXPECT_EQ(readings.commands().size(), 151 + readings.readings().size() - 1) << name;
-    bound[k++] = ScenarioIdentificationBound(s, readings, 0);
+    EXPECT_EQ(FirstValveFaultOnset(s), 150) << name;
+    ValveFaultRecorder recorder(FirstValveFaultOnset(s), s.sim.sample_time_s);
+    RunFdiScenario(s, fdi.get(), o, nullptr, &recorder);
+    // Commands from the start, L1 readings from the onset, both up to the first alarm.
+    EXPECT_EQ(recorder.commands().size(), 150 + recorder.l1_readings().size()) << name;
+    bound[k++] = ScenarioIdentificationBound(s, recorder, 0);
     // A scenario without a valve fault has no bound.
-    EXPECT_EQ(ScenarioIdentificationBound(WithoutFaults(s), readings, 0), -1) << name;
+    EXPECT_EQ(FirstValveFaultOnset(WithoutFaults(s)), -1) << name;
+    EXPECT_EQ(ScenarioIdentificationBound(WithoutFaults(s), recorder, 0), -1) << name;
   }
   EXPECT_GE(bound[0], 2);
   EXPECT_LE(bound[0], 8);

@@ -69,7 +69,8 @@ class RecordObserver : public FdiSampleObserver {
         onset_(r->onset_s < 0 ? std::numeric_limits<double>::infinity() : r->onset_s),
         expected_(ExpectedCampaignAlarm(r->fault, r->sensor)),
         expected_actuator_(ExpectedActuator(r->fault)),
-        readings_(onset_, ts) {}
+        readings_(onset_, ts),
+        valve_(IsValveFault(r->fault) && r->onset_s >= 0 ? r->onset_s : -1, ts) {}
 
   void OnSample(double t, const runtime::FdiInput<double>& in,
                 const runtime::FdiOutput<double>& out) override {
@@ -94,6 +95,7 @@ class RecordObserver : public FdiSampleObserver {
         (out.alarm != ActuatorFault::kNone && FromActuator(out.alarm) != expected_) ||
         (out.failed_sensor >= 0 && FromSensor(out.failed_sensor) != expected_);
     readings_.OnSample(t, in, out);
+    valve_.OnSample(t, in, out);
     if (!post) {
       ++pre_samples_;
       if (out.f_act) ++pre_f_act_;
@@ -127,7 +129,7 @@ class RecordObserver : public FdiSampleObserver {
 
   // The readings from the onset up to the first alarm (noise_bound.h).
   const std::vector<std::array<double, 3>>& readings() const { return readings_.readings(); }
-  const ReadingsRecorder& recorder() const { return readings_; }
+  const ValveFaultRecorder& valve_recorder() const { return valve_; }
 
   void Finish() {
     if (pre_samples_ > 0) {
@@ -196,6 +198,7 @@ class RecordObserver : public FdiSampleObserver {
   long long sensor_run_ = 0, longest_sensor_ = 0;
   int sensor_pattern_ = -1;
   ReadingsRecorder readings_;
+  ValveFaultRecorder valve_;
 };
 
 }  // namespace
@@ -268,7 +271,7 @@ CampaignRecord RunCampaignScenario(const CampaignSpec& spec, const CampaignDraw&
                                          spec.noise_false_alarm_rate);
     const DisturbanceSpec& dist = spec.fault_runs.disturbance;
     r.identification_bound_s = ScenarioIdentificationBound(
-        s, observer.recorder(), dist.probability > 0 ? dist.inflow_cm3_s.hi : 0,
+        s, observer.valve_recorder(), dist.probability > 0 ? dist.inflow_cm3_s.hi : 0,
         spec.noise_false_alarm_rate);
   }
   r.reconfigured_s = sum.reconfigured_s;

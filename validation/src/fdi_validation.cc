@@ -122,6 +122,26 @@ std::string RandomDaysResult::Brief() const {
          (failures.empty() ? "pass" : "FAIL");
 }
 
+namespace {
+
+// The faulty run's recorders of both bounds (noise_bound.h, identification_bound.h).
+class BoundRecorders : public FdiSampleObserver {
+ public:
+  BoundRecorders(ReadingsRecorder* readings, ValveFaultRecorder* valve)
+      : readings_(readings), valve_(valve) {}
+  void OnSample(double t_s, const runtime::FdiInput<double>& in,
+                const runtime::FdiOutput<double>& out) override {
+    readings_->OnSample(t_s, in, out);
+    valve_->OnSample(t_s, in, out);
+  }
+
+ private:
+  ReadingsRecorder* readings_;
+  ValveFaultRecorder* valve_;
+};
+
+}  // namespace
+
 ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory& factory,
                                 void (*progress)(const std::string& line),
                                 ProgressReporter* random_days_progress) {
@@ -133,8 +153,10 @@ ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory
     auto with = factory.Make(true);
     const double onset = FirstFaultOnset(run.scenario);
     ReadingsRecorder readings(onset, run.scenario.sim.sample_time_s);
+    ValveFaultRecorder valve(FirstValveFaultOnset(run.scenario), run.scenario.sim.sample_time_s);
+    BoundRecorders recorders(&readings, &valve);
     r.with_reconfiguration =
-        RunFdiScenario(run.scenario, with.get(), spec.run_options, &r.trace, &readings);
+        RunFdiScenario(run.scenario, with.get(), spec.run_options, &r.trace, &recorders);
     auto without = factory.Make(false);
     FdiRunOptions quiet = spec.run_options;
     quiet.keep_trace = false;
@@ -149,7 +171,7 @@ ValidationSummary RunValidation(const ValidationSpec& spec, const LoopFdiFactory
           inflow_max = std::max(inflow_max, e.q_cm3_s);
         }
       }
-      r.identification_bound_s = ScenarioIdentificationBound(run.scenario, readings, inflow_max);
+      r.identification_bound_s = ScenarioIdentificationBound(run.scenario, valve, inflow_max);
     }
     r.failures = CheckRun(run, r.with_reconfiguration);
     sum.failures += static_cast<int>(r.failures.size());

@@ -63,33 +63,54 @@ long long DisturbanceSeparatedSamples(const std::vector<double>& departure_cm, d
   return -1;
 }
 
-double ScenarioIdentificationBound(const plant::Scenario& s, const ReadingsRecorder& faulty,
-                                   double inflow_max_cm3_s, double alpha) {
-  const double onset = FirstFaultOnset(s);
-  if (onset < 0) return -1;
-  bool valve = false;
+double FirstValveFaultOnset(const plant::Scenario& s) {
   for (const plant::ScenarioEvent& e : s.events) {
-    if (e.t_s != onset || e.type != plant::EventType::kValveFault) continue;
-    if (e.valve_fault == plant::ValveFault::kControllerFailure) return s.sim.sample_time_s;
-    valve = valve || e.valve_fault != plant::ValveFault::kNone;
+    if (e.type == plant::EventType::kValveFault && e.valve_fault != plant::ValveFault::kNone) {
+      return e.t_s;
+    }
   }
-  if (!valve || faulty.readings().size() < 2 || faulty.commands().empty()) return -1;
-  const plant::Scenario shadow = WithoutFaults(s);
+  return -1;
+}
+
+void ValveFaultRecorder::OnSample(double t_s, const runtime::FdiInput<double>& in,
+                                  const runtime::FdiOutput<double>& out) {
+  if (onset_ < 0 || alarm_up_) return;
+  commands_.push_back({out.u1_cmd_pct, out.u2_cmd_pct});
+  if (t_s >= onset_ - 1e-9 * ts_) l1_.push_back(in.h_cm[0]);
+  alarm_up_ = out.alarm != runtime::ActuatorFault::kNone;
+}
+
+double ScenarioIdentificationBound(const plant::Scenario& s, const ValveFaultRecorder& faulty,
+                                   double inflow_max_cm3_s, double alpha) {
+  const double onset = FirstValveFaultOnset(s);
+  if (onset < 0) return -1;
+  for (const plant::ScenarioEvent& e : s.events) {
+    if (e.t_s == onset && e.type == plant::EventType::kValveFault &&
+        e.valve_fault == plant::ValveFault::kControllerFailure) {
+      return s.sim.sample_time_s;  // the loop current falls to 0 mA at the onset
+    }
+  }
+  if (faulty.l1_readings().size() < 2 || faulty.commands().empty()) return -1;
+  plant::Scenario shadow = s;
+  shadow.events.clear();
+  for (const plant::ScenarioEvent& e : s.events) {
+    if (e.type != plant::EventType::kValveFault) shadow.events.push_back(e);
+  }
   CommandReplay replay(&faulty.commands(), shadow.control.u2_held_pct);
-  ReadingsRecorder shadow_readings(onset, shadow.sim.sample_time_s);
+  ValveFaultRecorder shadow_readings(onset, shadow.sim.sample_time_s);
   FdiRunOptions o;
   o.keep_trace = false;
   RunFdiScenario(shadow, &replay, o, nullptr, &shadow_readings);
-  const std::vector<std::array<double, 3>>& yf = faulty.readings();
-  const std::vector<std::array<double, 3>>& ys = shadow_readings.readings();
+  const std::vector<double>& yf = faulty.l1_readings();
+  const std::vector<double>& ys = shadow_readings.l1_readings();
   const std::size_t n = std::min(yf.size(), ys.size());
   if (n < 2) return -1;
   std::vector<double> departure;
   departure.reserve(n - 1);
-  const double start = yf[0][0] - ys[0][0];
-  for (std::size_t k = 1; k < n; ++k) departure.push_back(yf[k][0] - ys[k][0] - start);
+  const double start = yf[0] - ys[0];
+  for (std::size_t k = 1; k < n; ++k) departure.push_back(yf[k] - ys[k] - start);
   const double ts = s.sim.sample_time_s;
-  const double d_max = LargestTank1DisturbanceCm(s.plant, yf[0][0], inflow_max_cm3_s, ts);
+  const double d_max = LargestTank1DisturbanceCm(s.plant, yf[0], inflow_max_cm3_s, ts);
   const long long samples =
       DisturbanceSeparatedSamples(departure, ReadingSigmaCm(s, 0), d_max, OneSidedQuantile(alpha));
   return samples < 0 ? -1 : static_cast<double>(samples) * ts;

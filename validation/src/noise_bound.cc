@@ -80,9 +80,6 @@ void ReadingsRecorder::OnSample(double t_s, const runtime::FdiInput<double>& in,
   if (t_s >= onset_ - 1e-9 * ts_ && !alarm_up_) {
     readings_.push_back({in.h_cm[0], in.h_cm[1], in.h_cm[2]});
   }
-  if (std::isfinite(onset_) && onset_ >= 0 && !alarm_up_) {
-    commands_.push_back({out.u1_cmd_pct, out.u2_cmd_pct});
-  }
   alarm_up_ = out.alarm != runtime::ActuatorFault::kNone || out.failed_sensor >= 0;
 }
 

@@ -8,14 +8,15 @@
 // valve without naming the disturbance too; this bound is the earliest time an ideal test can.
 //
 // The ideal test knows the plant, the change time and the healthy path exactly. The fault's
-// departure is P(m) = y1(t_on + m) - y1'(t_on + m) - (y1(t_on) - y1'(t_on)), m = 1, 2, ..., the
-// reading of L1 in the faulty run less that of its shadow: the same scenario without the fault,
-// the same noise seed, run open loop with the faulty run's valve commands (so the healthy valve
-// follows, with its lag, exactly the commands the loop gave under the fault; the noise cancels,
-// the ADC step does not). A disturbance is a constant flow change from t_on whose level rate is at
-// most d_max (cm per sample): P_d(m) = d m, |d| <= d_max, which includes d = 0 (no fault). The
-// readings carry white noise of sigma = ReadingSigmaCm(s, L1). After n samples the distance of
-// the fault from the closest disturbance, in units of the noise, is
+// departure is P(m) = y1(t_on + m) - y1'(t_on + m) - (y1(t_on) - y1'(t_on)), m = 1, 2, ..., t_on
+// the first CV1 fault, the reading of L1 in the faulty run less that of its shadow: the same
+// scenario without its CV1 faults (a sensor fault stays, and cancels), the same noise seed, run
+// open loop with the faulty run's valve commands (so the healthy valve follows, with its lag,
+// exactly the commands the loop gave under the fault; the noise cancels, the ADC step does not). A
+// disturbance is a constant flow change from t_on whose level rate is at most d_max (cm per
+// sample): P_d(m) = d m, |d| <= d_max, which includes d = 0 (no fault). The readings carry white
+// noise of sigma = ReadingSigmaCm(s, L1). After n samples the distance of the fault from the
+// closest disturbance, in units of the noise, is
 //
 //   delta(n)^2 = min_{|d| <= d_max} sum_{m=1}^{n} (P(m) - d m)^2 / sigma^2,
 //
@@ -25,10 +26,10 @@
 //
 //   t_ident = min { n ts : delta(n) >= z },
 //
-// taken up to the faulty run's first alarm (after it the reconfiguration, not the fault, moves
-// the levels; a run alarmed earlier has no bound: its FDI named the fault sooner than an ideal
-// test keeping alpha could), -1 when not reached. d_max is the largest tank-1 disturbance the rig
-// can see at the level of the onset: its drain V5, beta5 a5 sqrt(2 g h1), or the largest inflow
+// taken up to the faulty run's first actuator alarm (after it the reconfiguration, not the fault,
+// moves the levels; a run alarmed earlier has no bound: its FDI named the fault sooner than an
+// ideal test keeping alpha could), -1 when not reached. d_max is the largest tank-1 disturbance the
+// rig can see at the level of the onset: its drain V5, beta5 a5 sqrt(2 g h1), or the largest inflow
 // stated, whichever is larger, over A1. Only tank 1 is tested: a disturbance of tank 1 moves h2
 // and h3 exactly as the fault does, so L2 and L3 add nothing that tells them apart. A controller
 // failure is seen by the loop current at the onset (one sample, as the noise bound); sensor
@@ -54,10 +55,31 @@ double LargestTank1DisturbanceCm(const plant::PlantParameters& p, double h1_cm,
 long long DisturbanceSeparatedSamples(const std::vector<double>& departure_cm, double sigma_cm,
                                       double d_max_cm, double z);
 
-// The bound of scenario `s` (above) whose run with the fault gave `faulty` (the readings and
-// commands of a ReadingsRecorder from FirstFaultOnset(s)); inflow_max_cm3_s is the largest inflow
-// disturbance the conditions can put into tank 1 (0: none beyond the drain).
-double ScenarioIdentificationBound(const plant::Scenario& s, const ReadingsRecorder& faulty,
+// The time of the scenario's first CV1 fault other than "none", -1 when it has none.
+double FirstValveFaultOnset(const plant::Scenario& s);
+
+// Records what the bound needs of a run with the fault: the L1 readings from onset_s on and the
+// valve commands (u1, u2) of every sample from the start, both up to the first actuator alarm
+// included; nothing when onset_s < 0.
+class ValveFaultRecorder : public FdiSampleObserver {
+ public:
+  ValveFaultRecorder(double onset_s, double ts) : onset_(onset_s), ts_(ts) {}
+  void OnSample(double t_s, const runtime::FdiInput<double>& in,
+                const runtime::FdiOutput<double>& out) override;
+  const std::vector<double>& l1_readings() const { return l1_; }
+  const std::vector<std::array<double, 2>>& commands() const { return commands_; }
+
+ private:
+  double onset_, ts_;
+  bool alarm_up_ = false;
+  std::vector<double> l1_;
+  std::vector<std::array<double, 2>> commands_;
+};
+
+// The bound of scenario `s` (above) whose run with the fault gave `faulty` (a ValveFaultRecorder
+// from FirstValveFaultOnset(s)); inflow_max_cm3_s is the largest inflow disturbance the
+// conditions can put into tank 1 (0: none beyond the drain).
+double ScenarioIdentificationBound(const plant::Scenario& s, const ValveFaultRecorder& faulty,
                                    double inflow_max_cm3_s, double alpha = 1e-7);
 
 }  // namespace anfis::validation

@@ -44,23 +44,18 @@ double FirstFaultOnset(const plant::Scenario& s);
 plant::Scenario WithoutFaults(const plant::Scenario& s);
 
 // Records a run's readings L1-L3 from onset_s on, up to its first alarm (actuator or sensor)
-// included: the faulty run's and its twin's, for NoiseLimitedDelay. With a finite onset >= 0 it
-// also keeps the valve commands (u1, u2) of every sample from the start up to that alarm, for the
-// shadow run of identification_bound.h.
+// included: the faulty run's and its twin's, for NoiseLimitedDelay.
 class ReadingsRecorder : public FdiSampleObserver {
  public:
   ReadingsRecorder(double onset_s, double ts) : onset_(onset_s), ts_(ts) {}
   void OnSample(double t_s, const runtime::FdiInput<double>& in,
                 const runtime::FdiOutput<double>& out) override;
   const std::vector<std::array<double, 3>>& readings() const { return readings_; }
-  const std::vector<std::array<double, 2>>& commands() const { return commands_; }
-  double onset_s() const { return onset_; }
 
  private:
   double onset_, ts_;
   bool alarm_up_ = false;
   std::vector<std::array<double, 3>> readings_;
-  std::vector<std::array<double, 2>> commands_;
 };
 
 // The bound of scenario `s` whose run with the fault gave `faulty` (a ReadingsRecorder's from
