@@ -13,6 +13,11 @@ add_subdirectory(interop)
 add_test(NAME fdi_closed_loop_validation
          COMMAND $<TARGET_FILE:anfis> validate --spec models/fdi-validation.json --quiet
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The valve FDI after a sensor alarm (models/fdi-sensor-then-valve.json): the sensor alarm, then
+# the valve alarm.
+add_test(NAME fdi_sensor_then_valve_validation
+         COMMAND $<TARGET_FILE:anfis> validate --spec models/fdi-sensor-then-valve.json --quiet
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_subdirectory(codegen)
 add_subdirectory(firmware)
 # The module layering of docs/architecture.md, and a planted violation that the check must catch.

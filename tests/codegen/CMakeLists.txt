@@ -36,7 +36,8 @@ anfis_add_test(codegen_generated_heap_test SOURCES generated_heap_test.cc
   DEPS codegen_fdi_double codegen_fdi_float anfis_validation anfis_core anfis_test_heap)
 
 # The validation spec with the generated FDI in the loop (not the interpreter), double and float:
-# every pass criterion of models/fdi-validation.json applies to the compiled firmware code.
+# every pass criterion of models/fdi-validation.json (and of models/fdi-sensor-then-valve.json)
+# applies to the compiled firmware code.
 add_executable(codegen_validate_generated validate_generated.cc)
 target_link_libraries(codegen_validate_generated PRIVATE
   codegen_fdi_double codegen_fdi_float anfis_validation anfis_core)
@@ -44,6 +45,9 @@ target_compile_options(codegen_validate_generated PRIVATE ${ANFIS_WARNINGS})
 foreach(_anfis_scalar double float)
   add_test(NAME fdi_closed_loop_validation_generated_${_anfis_scalar}
            COMMAND codegen_validate_generated models/fdi-validation.json ${_anfis_scalar}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME fdi_sensor_then_valve_generated_${_anfis_scalar}
+           COMMAND codegen_validate_generated models/fdi-sensor-then-valve.json ${_anfis_scalar}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
 

@@ -661,6 +661,34 @@ TYPED_TEST(FdiLogicTest, PaperFuIsBlindWhenU1ReadsZero) {
   }
 }
 
+// MMOs left out after a sensor alarm (FaultConfirmation::SetUsable): they neither identify nor
+// contradict nor invalidate, and the number required falls to the number that count.
+TYPED_TEST(FdiLogicTest, MmosLeftOutNeitherIdentifyNorContradict) {
+  using T = TypeParam;
+  MmoDecision<T> d[3] = {};
+  for (auto& di : d) di.valid = true;
+  d[1].identified[kMmoModelB] = true;  // the one that counts names B
+  d[0].identified[kMmoModelA] = true;  // a left-out one contradicts it
+  d[2].valid = false;                  // another left-out one is invalid
+  FaultConfirmation<T> all(ConfirmationConfig{1, 0, 2});
+  FaultConfirmation<T> one(ConfirmationConfig{1, 0, 2});
+  const bool only_second[3] = {false, true, false};
+  one.SetUsable(only_second);
+  EXPECT_EQ(all.Step(d, true, false), ActuatorFault::kNone);
+  EXPECT_EQ(one.Step(d, true, false), ActuatorFault::kStuckAtMaximum);
+  // A lost loop: the valve behaves as closed in the one that counts.
+  d[1].b[kMmoModelB] = true;
+  FaultConfirmation<T> lost(ConfirmationConfig{1, 0, 3});
+  lost.SetUsable(only_second);
+  EXPECT_EQ(lost.Step(d, true, true), ActuatorFault::kControllerFailure);
+  // None counting: no candidate at all.
+  const bool none[3] = {false, false, false};
+  FaultConfirmation<T> blind(ConfirmationConfig{1, 0, 1});
+  blind.SetUsable(none);
+  EXPECT_EQ(blind.Step(d, true, false), ActuatorFault::kNone);
+  EXPECT_EQ(blind.candidate(), ActuatorFault::kNone);
+}
+
 // Stuck at minimum with the loop alive: the same b_A = 0, b_B = 1 signature as a controller
 // failure, but u1 is read correctly, U and C diverge from A, and Eq. (21) gives F_A.
 TYPED_TEST(FdiLogicTest, StuckAtMinimumWithTheLoopAliveIsNotAControllerFailure) {

@@ -744,6 +744,46 @@ TEST(FdiSystemLoopTest, DrainAtASetPointStepLooksLikeAStuckValve) {
   EXPECT_EQ(committed.summary.sensor_alarm, -1);
 }
 
+// ---- After a sensor alarm. A drifting L2 corrupts x12 (h1 from L2) and x23 (h2 from L2) and,
+// through x12, the one-step detector's residual: without the exclusion F_ACT stays up on the
+// drift and the stuck valve that follows the sensor alarm is never named. With it only x13's MMO
+// counts, the detector restarts on x13's residual, and the valve is named within seconds.
+TEST(FdiSystemLoopTest, AValveFaultAfterASensorAlarmIsNamedWithoutTheFailedSensor) {
+  const plant::Scenario s = plant::LoadScenario(
+      "models/scenarios/fdi/sensor-then-valve/l2-drift-then-stuck-at-maximum.json");
+  ASSERT_TRUE(TheFdi().config.params.exclude_failed_sensor);
+  const LoopRun run = RunLoop(s);
+  EXPECT_EQ(run.summary.sensor_alarm, 1);
+  EXPECT_LT(run.summary.sensor_alarm_s, 600);
+  EXPECT_EQ(run.summary.alarm, ActuatorFault::kStuckAtMaximum)
+      << validation::ActuatorFaultName(run.summary.alarm);
+  EXPECT_GT(run.summary.alarm_s, 600);
+  EXPECT_LT(run.summary.alarm_s, 615);
+  // Before the sensor alarm every MMO counts; no actuator alarm comes from the drift itself.
+  const std::size_t k_sensor = SampleAt(run.summary.sensor_alarm_s);
+  for (std::size_t k = 0; k < SampleAt(600); ++k) {
+    ASSERT_EQ(run.out[k].alarm, ActuatorFault::kNone) << k;
+  }
+  EXPECT_GT(k_sensor, 0u);
+  const LoopRun without =
+      RunLoop(s, [](FdiParameters<double>* p) { p->exclude_failed_sensor = false; });
+  EXPECT_EQ(without.summary.sensor_alarm, 1);
+  EXPECT_EQ(without.summary.alarm, ActuatorFault::kNone)
+      << validation::ActuatorFaultName(without.summary.alarm);
+}
+
+// A failed L1 leaves no observer of tank 1's level that does not read it: nothing is left out
+// (only the restarts), and a bias, which the one-step forms do not see, keeps the valve FDI whole.
+TEST(FdiSystemLoopTest, AfterAnL1AlarmTheTankOneMmosStay) {
+  const plant::Scenario s = plant::LoadScenario(
+      "models/scenarios/fdi/sensor-then-valve/l1-bias-then-stuck-at-maximum.json");
+  const LoopRun run = RunLoop(s);
+  EXPECT_EQ(run.summary.sensor_alarm, 0);
+  EXPECT_EQ(run.summary.alarm, ActuatorFault::kStuckAtMaximum)
+      << validation::ActuatorFaultName(run.summary.alarm);
+  EXPECT_LT(run.summary.alarm_s, 615);
+}
+
 // ---- Zero heap and finite outputs.
 FdiInput<double> RandomInput(Random* rng, bool huge) {
   auto value = [&](double lo, double hi) {

@@ -302,7 +302,7 @@ class FaultConfirmation {
   // `mmo`: the decisions of the MMOs of states 0, 1, 2. Returns alarm().
   ActuatorFault Step(const MmoDecision<T> (&mmo)[3], bool f_act, bool loop_lost) {
     if (f_act || since_f_act_ > 0) since_f_act_ = fdi_internal::SaturatingIncrement(since_f_act_);
-    candidate_ = Candidate(mmo, loop_lost, required_);
+    candidate_ = Candidate(mmo, usable_, loop_lost, required_);
     const bool eligible = f_act && since_f_act_ > hold_off_ && candidate_ != ActuatorFault::kNone;
     if (run_.Step(eligible ? static_cast<int>(candidate_) : -1, persistence_) &&
         alarm_ == ActuatorFault::kNone) {
@@ -311,6 +311,11 @@ class FaultConfirmation {
     return alarm_;
   }
   ActuatorFault alarm() const { return alarm_; }
+  // The MMOs that count (all by default): the others neither identify nor contradict, and the
+  // number required is at most the number that count (none counting: no candidate).
+  void SetUsable(const bool (&usable)[3]) {
+    for (int i = 0; i < 3; ++i) usable_[i] = usable[i];
+  }
   // This sample's candidate, before persistence, F_ACT and hold-off (for diagnostics).
   ActuatorFault candidate() const { return candidate_; }
   // Samples stepped since F_ACT was first seen set, that one included; 0 before.
@@ -323,30 +328,38 @@ class FaultConfirmation {
   }
 
  private:
-  static ActuatorFault Candidate(const MmoDecision<T> (&mmo)[3], bool loop_lost, int required) {
-    for (const auto& d : mmo) {
-      if (!d.valid) return ActuatorFault::kNone;
+  static ActuatorFault Candidate(const MmoDecision<T> (&mmo)[3], const bool (&usable)[3],
+                                 bool loop_lost, int required) {
+    int counting = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (!usable[i]) continue;
+      if (!mmo[i].valid) return ActuatorFault::kNone;
+      ++counting;
     }
+    if (counting == 0) return ActuatorFault::kNone;
+    if (required > counting) required = counting;
     if (loop_lost) {
       // The valve behaves as closed: only the u1 = 0 % model explains the levels.
       int closed = 0;
-      for (const auto& d : mmo) closed += (!d.b[kMmoModelA] && d.b[kMmoModelB]) ? 1 : 0;
+      for (int i = 0; i < 3; ++i) {
+        closed += usable[i] && !mmo[i].b[kMmoModelA] && mmo[i].b[kMmoModelB] ? 1 : 0;
+      }
       return closed >= required ? ActuatorFault::kControllerFailure : ActuatorFault::kNone;
     }
     ActuatorFault found = ActuatorFault::kNone;
     int found_model = -1;
     for (int model = kMmoModelA; model <= kMmoModelC; ++model) {
       int count = 0;
-      for (const auto& d : mmo) count += d.identified[model] ? 1 : 0;
+      for (int i = 0; i < 3; ++i) count += usable[i] && mmo[i].identified[model] ? 1 : 0;
       if (count < required) continue;
       if (found != ActuatorFault::kNone) return ActuatorFault::kNone;  // ambiguous
       found = FaultOfModel(model);
       found_model = model;
     }
     // No MMO may identify another of A, B, C (with all three required this cannot happen).
-    for (const auto& d : mmo) {
-      for (int model = kMmoModelA; found_model >= 0 && model <= kMmoModelC; ++model) {
-        if (model != found_model && d.identified[model]) return ActuatorFault::kNone;
+    for (int i = 0; i < 3; ++i) {
+      for (int model = kMmoModelA; usable[i] && found_model >= 0 && model <= kMmoModelC; ++model) {
+        if (model != found_model && mmo[i].identified[model]) return ActuatorFault::kNone;
       }
     }
     return found;
@@ -355,6 +368,7 @@ class FaultConfirmation {
   Counter persistence_;
   Counter hold_off_;
   int required_;
+  bool usable_[3] = {true, true, true};
   Counter since_f_act_ = 0;
   fdi_internal::CandidateRun<Counter> run_;
   ActuatorFault candidate_ = ActuatorFault::kNone;

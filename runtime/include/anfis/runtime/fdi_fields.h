@@ -139,7 +139,8 @@ constexpr FdiChoices kFdiFuModeChoices = {"::anfis::runtime::FuMode",
   X(kU2TrackingTime, "/control/u2/tracking_time_s", u2_control.tracking_time_s, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 0, kNone, nullptr) \
   X(kU2Held, "/control/u2_held_pct", u2_held_pct, 1, 1, kReal, 0, 100, 0, 0, kNone, nullptr) \
   X(kReconfigureOnAlarm, "/reconfiguration/on_actuator_alarm", reconfigure_on_alarm, 1, 1, kFlag, 0, 1, 0, 0, kNone, nullptr) \
-  X(kSensorReconfiguration, "/reconfiguration/on_sensor_alarm", sensor_reconfiguration, 1, 1, kFlag, 0, 1, 0, 0, kNone, nullptr)
+  X(kSensorReconfiguration, "/reconfiguration/on_sensor_alarm", sensor_reconfiguration, 1, 1, kFlag, 0, 1, 0, 0, kNone, nullptr) \
+  X(kExcludeFailedSensor, "/reconfiguration/exclude_failed_sensor", exclude_failed_sensor, 1, 1, kFlag, 0, 1, kFdiOptional, 0, kNone, nullptr)
 
 #define ANFIS_FDI_OUTPUT_FIELDS(X) \
   X(kXHat, x_hat[i], 6, 1, kReal, "x_hat_cm", "x12, x13, x21, x23, x31, x32: state i from sensor j", "@_cm") \

@@ -146,6 +146,10 @@ struct FdiParameters {
   T u2_held_pct;                       // CV2 command while u1 controls h3
   bool reconfigure_on_alarm;           // eq. (24) hand-over on a confirmed actuator alarm
   bool sensor_reconfiguration;         // feedback takes the estimate of a failed sensor
+  // After a sensor alarm the valve FDI leaves out what reads the failed sensor: the MMOs whose
+  // observer reads it (eq. (23) counts the others) and, in the one-step detector, the tank-1
+  // predictions that read it (see ExcludeFailedSensor).
+  bool exclude_failed_sensor;
 };
 
 // The members of FdiParameters by the field list (fdi_fields.h): element (i, j) of field `id` as a
@@ -404,6 +408,8 @@ class FdiSystem {
     f_act_samples_ = 0;
     since_low_ = 0;
     since_loop_ok_ = 0;
+    excluded_sensor_ = -1;
+    for (bool& u : mmo_usable_) u = true;
     ring_head_ = 0;
     ring_count_ = 0;
     for (std::size_t s = 0; s < kNumObserverSlots; ++s) {
@@ -482,6 +488,9 @@ class FdiSystem {
     }
     sensor_alarms_.Step(out.sensor);
     out.failed_sensor = sensor_alarms_.failed_sensor();
+    if (params_.exclude_failed_sensor && out.failed_sensor >= 0 && excluded_sensor_ < 0) {
+      ExcludeFailedSensor(out.failed_sensor);
+    }
     bool eq19 = false;
     T detection;
     // The one-step residual and its detector, when a one-step form uses them (0 otherwise).
@@ -680,19 +689,57 @@ class FdiSystem {
 
   // r = h1 - the mean of x12's and x13's one-step predictions of h1 (the two observers of tank 1's
   // level, or their predictors; free-run estimates are not used); 0 when a prediction fails.
+  // After an excluded sensor alarm (ExcludeFailedSensor): the one of the two that does not read
+  // the failed sensor (both read L1: then both, as before the alarm).
   T OneStepResidual(T h1_cm) const {
     const T* h[kHistory];
     HistoryAt(0, h);
-    T p12 = T(0);
-    T p13 = T(0);
-    const ObserverStatus s12 = ObserverPredict<T, Capacity>(
-        *predictors_[kX12], h, ObserverSignal::kH1, T(0), 0, observers_[kX12].estimate(), &p12);
-    const ObserverStatus s13 = ObserverPredict<T, Capacity>(
-        *predictors_[kX13], h, ObserverSignal::kH1, T(0), 0, observers_[kX13].estimate(), &p13);
-    const bool ok = (s12 == ObserverStatus::kOk || s12 == ObserverStatus::kSaturated) &&
-                    (s13 == ObserverStatus::kOk || s13 == ObserverStatus::kSaturated);
-    const T r = ok && IsFinite(h1_cm) ? h1_cm - T(0.5) * (p12 + p13) : T(0);
+    std::size_t slots[2] = {kX12, kX13};
+    std::size_t n = 0;
+    for (const std::size_t s : {kX12, kX13}) {
+      if (!SlotReads(s, excluded_sensor_)) slots[n++] = s;
+    }
+    if (n == 0) {
+      n = 2;
+      slots[1] = kX13;
+    }
+    T sum = T(0);
+    for (std::size_t k = 0; k < n; ++k) {
+      T p = T(0);
+      const ObserverStatus st =
+          ObserverPredict<T, Capacity>(*predictors_[slots[k]], h, ObserverSignal::kH1, T(0), 0,
+                                       observers_[slots[k]].estimate(), &p);
+      if (st != ObserverStatus::kOk && st != ObserverStatus::kSaturated) return T(0);
+      sum += p;
+    }
+    const T r = IsFinite(h1_cm) ? h1_cm - sum / static_cast<T>(n) : T(0);
     return IsFinite(r) ? r : T(0);
+  }
+
+  // Observer slot x_ij reads sensor i (its state's measurement, in the one-step forms and the
+  // error functions) and sensor j (its input); -1 reads nothing.
+  static bool SlotReads(std::size_t slot, int sensor) {
+    return sensor >= 0 && (ObserverSlotState(slot) == sensor || ObserverSlotSensor(slot) == sensor);
+  }
+
+  // The first sensor alarm with exclude_failed_sensor: the MMOs whose observer reads the sensor no
+  // longer count in eq. (23), the one-step detector restarts on the residual without it
+  // (OneStepResidual; its bias window refills first), and MMOs that run from before the alarm,
+  // on the failed readings, stop (unless an actuator alarm is already confirmed). Only the
+  // observers of tank 1's level see the valve within seconds; when every MMO on tank 1 reads the
+  // sensor (L1: it measures that level), none is left out, and only the restarts remain.
+  void ExcludeFailedSensor(int sensor) {
+    excluded_sensor_ = sensor;
+    bool tank1_left = false;
+    for (int i = 0; i < 3; ++i) {
+      mmo_usable_[i] = !SlotReads(params_.mmo_observer[i], sensor);
+      tank1_left =
+          tank1_left || (mmo_usable_[i] && ObserverSlotState(params_.mmo_observer[i]) == 0);
+    }
+    for (int i = 0; i < 3 && !tank1_left; ++i) mmo_usable_[i] = true;
+    one_step_.Reset();
+    if (confirmation_.alarm() == ActuatorFault::kNone) Rearm();
+    confirmation_.SetUsable(mmo_usable_);
   }
 
   // A valve stuck where the loop holds it is indistinguishable from a disturbance the loop
@@ -875,6 +922,7 @@ class FdiSystem {
     c.hold_off = 0;
     actuator_ = ActuatorDetector<T>(c);
     confirmation_ = FaultConfirmation<T>(params_.confirmation);
+    confirmation_.SetUsable(mmo_usable_);
     mmo_active_ = false;
     f_act_samples_ = 0;
   }
@@ -974,8 +1022,10 @@ class FdiSystem {
   std::uint32_t since_low_ = 0;               // samples since the detection function was quiet
   std::uint32_t since_loop_ok_ = 0;           // samples since the u1 loop current was alive
   T ring_[kRing][kNumObserverSignals] = {};
-  T ring_ref_[kRing] = {};  // h3 set point of each ring sample, cm
-  T onset_ref_cm_ = T(0);   // h3 set point at the replay start, cm
+  T ring_ref_[kRing] = {};                   // h3 set point of each ring sample, cm
+  T onset_ref_cm_ = T(0);                    // h3 set point at the replay start, cm
+  int excluded_sensor_ = -1;                 // the failed sensor the valve FDI leaves out
+  bool mmo_usable_[3] = {true, true, true};  // MMOs eq. (23) counts (ExcludeFailedSensor)
   std::size_t ring_head_ = 0;
   std::size_t ring_count_ = 0;
   ActuatorDetector<T> actuator_{};
