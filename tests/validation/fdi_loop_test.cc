@@ -775,6 +775,37 @@ TEST(FdiOneStepTest, ALoopLostWhileThePathsRunRestartsThemFromTheLoss) {
   EXPECT_LE(sum.alarm_s, 334.0 + 10.0);
 }
 
+// Scenario 137 of the default campaign: a set point step at 291 s leaves F_ACT up, the paths run
+// from a change at 382 s, and the valve sticks open at 411 s while the detector has been quiet
+// for 29 samples only. With a whole window (30) of quiet needed for a restart the fault is tested
+// against the old paths, B is never named and the rising h1 ends in an L1 sensor alarm; with the
+// committed restart_quiet_samples (20) the paths restart at the fault and B is named.
+TEST(FdiOneStepTest, ARiseAfterAShortQuietSpellRestartsThePaths) {
+  const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
+  const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, 137));
+  const FdiConfig& committed = TheFdi().config;
+  ASSERT_GT(committed.params.one_step_mmo.restart_quiet_samples, 0u);
+  ASSERT_LT(committed.params.one_step_mmo.restart_quiet_samples,
+            committed.params.one_step.window_samples);
+  for (const std::uint32_t quiet : {0u, committed.params.one_step_mmo.restart_quiet_samples}) {
+    SCOPED_TRACE("restart_quiet_samples " + std::to_string(quiet));
+    FdiConfig c = committed;
+    c.params.one_step_mmo.restart_quiet_samples = quiet;
+    const HostFactory factory(&TheFdi().set, c);
+    const std::unique_ptr<LoopFdi> fdi = factory.Make(true);
+    const FdiRunSummary sum = RunFdiScenario(s, fdi.get(), FdiRunOptions{});
+    ASSERT_LT(sum.detection_s, 411.0);  // F_ACT from before the fault
+    if (quiet == 0) {
+      EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kNone);
+      EXPECT_EQ(sum.sensor_alarm, 0);
+    } else {
+      EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kStuckAtMaximum);
+      EXPECT_LE(sum.alarm_s, 411.0 + 10.0);
+      EXPECT_EQ(sum.sensor_alarm, -1);
+    }
+  }
+}
+
 TEST(FdiCalibrationTest, TheCommittedVariantsAreFixedPointsOfTheCalibration) {
   std::vector<fs::path> files = {"models/fdi.json"};
   for (const fs::directory_entry& e : fs::directory_iterator("models/fdi-variants")) {

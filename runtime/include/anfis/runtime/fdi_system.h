@@ -539,15 +539,20 @@ class FdiSystem {
       }
     } else if (mmo_active_) {
       if (one_step_mmo) {
-        // A new change while the paths run (the detector above its threshold after a whole
-        // quiet window, or once the paths have reached their horizon and see nothing new): the
-        // paths restart from it, so a fault that follows a disturbance is tested from its own
-        // onset. The loss of the u1 loop restarts them from that loss.
+        // A new change while the paths run (the detector above its threshold after a quiet
+        // spell of restart_quiet_samples, by default a whole window, or once the paths have
+        // reached their horizon and see nothing new): the paths restart from it, so a fault that
+        // follows a disturbance is tested from its own onset. The loss of the u1 loop restarts
+        // them from that loss; while it lasts a rise restarts them only after a whole window.
         const bool above = z > params_.actuator.eta_a_threshold;
         const bool stale = os_since_ >= params_.one_step_mmo.horizon_samples;
+        const std::uint32_t quiet_needed =
+            params_.one_step_mmo.restart_quiet_samples > 0 && !os_loop_lost_
+                ? params_.one_step_mmo.restart_quiet_samples
+                : params_.one_step.window_samples;
         if (out.loop_lost && !os_loop_lost_) {
           StartOneStepMmo(true);
-        } else if (above && (os_quiet_samples_ >= params_.one_step.window_samples || stale) &&
+        } else if (above && (os_quiet_samples_ >= quiet_needed || stale) &&
                    params_.detection == DetectionFunction::kOneStep) {
           StartOneStepMmo(false);
         } else if (os_refine_left_ > 0) {

@@ -80,6 +80,9 @@ struct OneStepMmoConfig {
   // R: on each of the R samples after the start the change time is estimated anew and the paths
   // restart from it when it moved (fdi_system.h), 0 ... kOneStepMmoMaxRefine (0 = never).
   std::uint32_t refine_samples;
+  // Q: while the paths run, a rise of the detector after Q quiet samples is a new change and the
+  // paths restart from it (fdi_system.h), 0 ... kOneStepMmoMaxHorizon (0 = the detector's window).
+  std::uint32_t restart_quiet_samples;
 };
 
 template <typename T>
