@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <type_traits>
@@ -320,6 +321,37 @@ TYPED_TEST(FdiLogicTest, SensorAlarmsIgnoreTheActuatorPattern) {
   }
   EXPECT_GT(eta_a, T(6000));
   EXPECT_EQ(alarms.failed_sensor(), -1);
+}
+
+// The frozen-reading test (SensorAlarmConfig::frozen_samples): a reading that stays within the
+// tolerance of the first of its run for N samples fails that sensor; leaving the tolerance, a
+// reading at or below 0 cm or a NaN restarts the run; off (0) it never fires.
+TYPED_TEST(FdiLogicTest, AHeldReadingFailsItsSensor) {
+  using T = TypeParam;
+  SensorAlarmConfig<T> c;
+  c.frozen_samples = 5;
+  c.frozen_tolerance_cm = T(0.01);
+  SensorAlarms<T> alarms(c);
+  int k_feed = 0;  // L2 and L3 move every sample
+  const auto feed = [&](T h1) {
+    ++k_feed;
+    const T h[3] = {h1, T(20) + T(0.1) * T(k_feed % 7), T(10) + T(0.1) * T(k_feed % 5)};
+    alarms.ObserveReadings(h);
+    return alarms.failed_sensor();
+  };
+  // 4 held samples, then one 0.02 cm off (a new run from there), then a NaN, then 0 cm.
+  for (T h : {T(30), T(30.005), T(29.995), T(30.01), T(30.03), T(30.03), T(30.035), T(30.03)}) {
+    EXPECT_EQ(feed(h), -1);
+  }
+  EXPECT_EQ(feed(std::numeric_limits<T>::quiet_NaN()), -1);
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(feed(T(0)), -1);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(feed(T(12)), -1) << k;
+  EXPECT_EQ(feed(T(12)), 0);  // the fifth held sample
+  EXPECT_EQ(feed(T(40)), 0);  // latched
+  SensorAlarms<T> off{SensorAlarmConfig<T>{}};
+  const T held[3] = {T(12), T(12), T(12)};
+  for (int k = 0; k < 100; ++k) off.ObserveReadings(held);
+  EXPECT_EQ(off.failed_sensor(), -1);
 }
 
 TYPED_TEST(FdiLogicTest, SensorAlarmsRejectAmbiguityAndNaNAndLatch) {

@@ -377,8 +377,11 @@ TEST(FdiSystemInitTest, RefusesNonFiniteStartValues) {
 
 // ---- Fault-free steady state: the plant's steady state at h3 = 20 cm with u2 held, fed as
 // noise-free constant measurements with the commands that hold it.
+// Noise-free readings at the steady state: nothing rises. The frozen-reading test is off here: a
+// reading held bit for bit is what it looks for (next test).
 TEST(FdiSystemTest, FaultFreeSteadyStateIsQuiet) {
-  const FdiTables<double> t = TheFdi().Tables();
+  FdiTables<double> t = TheFdi().Tables();
+  t.params.sensor_alarms.frozen_samples = 0;
   const plant::Scenario s = FdiScenario("no-fault");
   const plant::OperatingPoint op = plant::SolveOperatingPointForH3(s.plant, 20.0, 10.0);
   ASSERT_EQ(t.params.u2_held_pct, 10.0);
@@ -407,6 +410,39 @@ TEST(FdiSystemTest, FaultFreeSteadyStateIsQuiet) {
   EXPECT_LT(worst_estimate_cm, 1.0);
   EXPECT_LE(worst_u1_pct, 0.005 * op.u1_pct);  // the loop holds the steady state it started at
   EXPECT_LT(worst_detection, t.params.actuator.eta_a_threshold);
+}
+
+// The committed frozen-reading test: a reading held bit for bit for frozen_samples samples is a
+// stuck transmitter (the first of the three to get there is named); a reading that moves by a
+// thousandth of a cm is live.
+TEST(FdiSystemTest, AReadingHeldBitForBitIsAFrozenSensor) {
+  const FdiTables<double> t = TheFdi().Tables();
+  const std::uint32_t n = t.params.sensor_alarms.frozen_samples;
+  ASSERT_GT(n, 1u);
+  const plant::Scenario s = FdiScenario("no-fault");
+  const plant::OperatingPoint op = plant::SolveOperatingPointForH3(s.plant, 20.0, 10.0);
+  for (const bool held : {false, true}) {
+    SCOPED_TRACE(held ? "held" : "live");
+    auto fdi = std::make_unique<HostFdiSystem>();
+    ASSERT_EQ(fdi->Init(t, op.h.data(), op.u1_pct, op.u2_pct), FdiInitStatus::kOk);
+    int first_failed = -1;
+    for (int k = 0; k < 200 && first_failed < 0; ++k) {
+      FdiInput<double> in{
+          {op.h[0], op.h[1], op.h[2]}, op.u1_pct, op.u2_pct, 4.0 + 16.0 * op.u1_pct / 100.0, 20.0};
+      if (!held) {
+        for (int i = 0; i < 3; ++i) in.h_cm[i] += 1e-3 * std::sin(0.9 * k + i);
+      }
+      if (fdi->Step(in).failed_sensor >= 0) first_failed = k;
+    }
+    if (held) {
+      EXPECT_EQ(first_failed, static_cast<int>(n) - 1);
+      EXPECT_EQ(
+          fdi->Step({{op.h[0], op.h[1], op.h[2]}, op.u1_pct, op.u2_pct, 11.0, 20.0}).failed_sensor,
+          0);
+    } else {
+      EXPECT_EQ(first_failed, -1);
+    }
+  }
 }
 
 // ---- The four faults in closed loop.

@@ -806,6 +806,26 @@ TEST(FdiOneStepTest, ARiseAfterAShortQuietSpellRestartsThePaths) {
   }
 }
 
+// Scenario 749 of the default campaign: L1's reading freezes at 363 s. The frozen-reading test
+// names L1 after frozen_samples samples; the reading carries nothing from then on, every MMO on
+// tank 1 reads it, so no valve fault is named (before the test and the exclusion of a frozen
+// sensor, a stuck at last position alarm followed at 589 s).
+TEST(FdiOneStepTest, AFrozenL1ReadingIsNamedAndNoValveAlarmFollows) {
+  const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
+  const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, 749));
+  const FdiConfig& committed = TheFdi().config;
+  const std::uint32_t n = committed.params.sensor_alarms.frozen_samples;
+  ASSERT_GT(n, 0u);
+  ASSERT_TRUE(committed.params.exclude_failed_sensor);
+  const HostFactory factory(&TheFdi().set, committed);
+  const std::unique_ptr<LoopFdi> fdi = factory.Make(true);
+  const FdiRunSummary sum = RunFdiScenario(s, fdi.get(), FdiRunOptions{});
+  EXPECT_EQ(sum.sensor_alarm, 0);
+  EXPECT_LE(sum.sensor_alarm_s, 363.0 + n);
+  EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kNone)
+      << validation::ActuatorFaultName(sum.alarm) << " at " << sum.alarm_s;
+}
+
 TEST(FdiCalibrationTest, TheCommittedVariantsAreFixedPointsOfTheCalibration) {
   std::vector<fs::path> files = {"models/fdi.json"};
   for (const fs::directory_entry& e : fs::directory_iterator("models/fdi-variants")) {

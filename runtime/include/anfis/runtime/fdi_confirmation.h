@@ -156,6 +156,12 @@ struct SensorAlarmConfig {
   T threshold[3][3] = {{T(40), T(35), T(25)}, {T(40), T(35), T(25)}, {T(40), T(35), T(25)}};
   std::uint32_t persistence = 1;
   std::uint32_t hold_off = 0;
+  // A frozen reading: a sensor whose reading above 0 cm stays within frozen_tolerance_cm of where
+  // it was for frozen_samples samples is failed (a stuck transmitter holds its last value; a live
+  // one carries noise). frozen_samples 0 = off; tolerance 0 = bit for bit. Set both for the rig's
+  // noise and ADC (docs/fdi.md, "A frozen reading").
+  std::uint32_t frozen_samples = 0;
+  T frozen_tolerance_cm = T(0);
 
   bool IsValid() const {
     for (const auto& row : threshold) {
@@ -164,7 +170,9 @@ struct SensorAlarmConfig {
       }
     }
     return FdiCountValid(FdiParam::kSensorPersistence, persistence) &&
-           FdiCountValid(FdiParam::kSensorHoldOff, hold_off);
+           FdiCountValid(FdiParam::kSensorHoldOff, hold_off) &&
+           FdiCountValid(FdiParam::kSensorFrozen, frozen_samples) &&
+           FdiRealValid(FdiParam::kSensorFrozenTolerance, frozen_tolerance_cm);
   }
 };
 
@@ -187,10 +195,40 @@ class SensorAlarms {
     return failed_ >= 0;
   }
   int failed_sensor() const { return failed_; }  // 0..2, or -1 for none
+  // The failed sensor was found by the frozen-reading test: its reading carries nothing.
+  bool frozen() const { return frozen_; }
+  // The readings of this sample, for the frozen-reading test (before Step; nothing when off).
+  // A non-finite reading or one at or below 0 cm (an empty tank, a dead loop) restarts the count;
+  // so does one that leaves the tolerance about the first reading of the run.
+  void ObserveReadings(const T (&h_cm)[3]) {
+    if (config_.frozen_samples == 0) return;
+    for (int s = 0; s < kFdiNumSensors; ++s) {
+      const T h = h_cm[s];
+      const bool live = IsFinite(h) && h > T(0);
+      const T d = h - held_[s];
+      const bool held = live && frozen_count_[s] > 0 && d <= config_.frozen_tolerance_cm &&
+                        -d <= config_.frozen_tolerance_cm;
+      if (held) {
+        frozen_count_[s] = fdi_internal::SaturatingIncrement(frozen_count_[s]);
+      } else {
+        frozen_count_[s] = live ? Counter(1) : Counter(0);
+        held_[s] = live ? h : T(0);
+      }
+      if (failed_ < 0 && frozen_count_[s] >= config_.frozen_samples) {
+        failed_ = s;
+        frozen_ = true;
+      }
+    }
+  }
   void Reset() {
     samples_ = 0;
     run_.Reset();
     failed_ = -1;
+    frozen_ = false;
+    for (int s = 0; s < kFdiNumSensors; ++s) {
+      frozen_count_[s] = 0;
+      held_[s] = T(0);
+    }
   }
 
  private:
@@ -217,6 +255,9 @@ class SensorAlarms {
   Counter samples_ = 0;
   fdi_internal::CandidateRun<Counter> run_;
   int failed_ = -1;
+  bool frozen_ = false;
+  Counter frozen_count_[3] = {0, 0, 0};  // samples the reading has held, this one included
+  T held_[3] = {T(0), T(0), T(0)};       // the first reading of that run, cm
 };
 
 // ---- Live zero of the u1 signal loop.

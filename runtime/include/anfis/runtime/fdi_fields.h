@@ -87,6 +87,8 @@ constexpr FdiChoices kFdiFuModeChoices = {"::anfis::runtime::FuMode",
   X(kSensorThreshold, "/sensor_alarms/thresholds/#/#", sensor_alarms.threshold[i][j], 3, 3, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, "Sensor decision functions, eqs. (17)-(18).") \
   X(kSensorPersistence, "/sensor_alarms/persistence_samples", sensor_alarms.persistence, 1, 1, kCount, 1, kFdiMaxCount, 0, 0, kNone, nullptr) \
   X(kSensorHoldOff, "/sensor_alarms/hold_off_samples", sensor_alarms.hold_off, 1, 1, kCount, 0, kFdiMaxHoldOff, 0, 0, kNone, nullptr) \
+  X(kSensorFrozen, "/sensor_alarms/frozen_samples", sensor_alarms.frozen_samples, 1, 1, kCount, 0, kFdiMaxCount, kFdiOptional, 0, kNone, nullptr) \
+  X(kSensorFrozenTolerance, "/sensor_alarms/frozen_tolerance_cm", sensor_alarms.frozen_tolerance_cm, 1, 1, kReal, 0, kFdiInf, kFdiOptional, 0, kNone, nullptr) \
   X(kDetection, "/actuator_detection/function", detection, 1, 1, kChoice, 0, 2, kFdiOptional, 0, kNone, "Actuator fault detection, eq. (19).") \
   X(kEtaAThreshold, "/actuator_detection/eta_a_threshold", actuator.eta_a_threshold, 1, 1, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, nullptr) \
   X(kActuatorPersistence, "/actuator_detection/persistence_samples", actuator.persistence, 1, 1, kCount, 1, kFdiMaxCount, 0, 0, kNone, nullptr) \

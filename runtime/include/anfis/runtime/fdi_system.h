@@ -409,6 +409,7 @@ class FdiSystem {
     since_low_ = 0;
     since_loop_ok_ = 0;
     excluded_sensor_ = -1;
+    excluded_frozen_ = false;
     for (bool& u : mmo_usable_) u = true;
     ring_head_ = 0;
     ring_count_ = 0;
@@ -486,10 +487,11 @@ class FdiSystem {
     for (int i = 0; i < 3; ++i) {
       out.sensor[i] = ComputeSensorDecision(in.h_cm[i], out.x_hat[2 * i], out.x_hat[2 * i + 1]);
     }
+    sensor_alarms_.ObserveReadings(in.h_cm);
     sensor_alarms_.Step(out.sensor);
     out.failed_sensor = sensor_alarms_.failed_sensor();
     if (params_.exclude_failed_sensor && out.failed_sensor >= 0 && excluded_sensor_ < 0) {
-      ExcludeFailedSensor(out.failed_sensor);
+      ExcludeFailedSensor(out.failed_sensor, sensor_alarms_.frozen());
     }
     bool eq19 = false;
     T detection;
@@ -695,7 +697,8 @@ class FdiSystem {
   // r = h1 - the mean of x12's and x13's one-step predictions of h1 (the two observers of tank 1's
   // level, or their predictors; free-run estimates are not used); 0 when a prediction fails.
   // After an excluded sensor alarm (ExcludeFailedSensor): the one of the two that does not read
-  // the failed sensor (both read L1: then both, as before the alarm).
+  // the failed sensor; both read L1: both, as before the alarm, unless L1's reading is frozen
+  // (then 0: nothing is tested).
   T OneStepResidual(T h1_cm) const {
     const T* h[kHistory];
     HistoryAt(0, h);
@@ -705,6 +708,7 @@ class FdiSystem {
       if (!SlotReads(s, excluded_sensor_)) slots[n++] = s;
     }
     if (n == 0) {
+      if (excluded_frozen_) return T(0);
       n = 2;
       slots[1] = kX13;
     }
@@ -732,16 +736,19 @@ class FdiSystem {
   // (OneStepResidual; its bias window refills first), and MMOs that run from before the alarm,
   // on the failed readings, stop (unless an actuator alarm is already confirmed). Only the
   // observers of tank 1's level see the valve within seconds; when every MMO on tank 1 reads the
-  // sensor (L1: it measures that level), none is left out, and only the restarts remain.
-  void ExcludeFailedSensor(int sensor) {
+  // sensor (L1: it measures that level), none is left out, and only the restarts remain, unless
+  // the reading is frozen (it carries nothing): then none counts, and no valve fault is named
+  // (the remaining observers do not see the valve soon or surely enough to name it alone).
+  void ExcludeFailedSensor(int sensor, bool frozen) {
     excluded_sensor_ = sensor;
+    excluded_frozen_ = frozen;
     bool tank1_left = false;
     for (int i = 0; i < 3; ++i) {
       mmo_usable_[i] = !SlotReads(params_.mmo_observer[i], sensor);
       tank1_left =
           tank1_left || (mmo_usable_[i] && ObserverSlotState(params_.mmo_observer[i]) == 0);
     }
-    for (int i = 0; i < 3 && !tank1_left; ++i) mmo_usable_[i] = true;
+    for (int i = 0; i < 3 && !tank1_left; ++i) mmo_usable_[i] = !frozen;
     one_step_.Reset();
     if (confirmation_.alarm() == ActuatorFault::kNone) Rearm();
     confirmation_.SetUsable(mmo_usable_);
@@ -1030,6 +1037,7 @@ class FdiSystem {
   T ring_ref_[kRing] = {};                   // h3 set point of each ring sample, cm
   T onset_ref_cm_ = T(0);                    // h3 set point at the replay start, cm
   int excluded_sensor_ = -1;                 // the failed sensor the valve FDI leaves out
+  bool excluded_frozen_ = false;             // ... found frozen (SensorAlarms::frozen)
   bool mmo_usable_[3] = {true, true, true};  // MMOs eq. (23) counts (ExcludeFailedSensor)
   std::size_t ring_head_ = 0;
   std::size_t ring_count_ = 0;
