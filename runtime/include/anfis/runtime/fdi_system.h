@@ -56,17 +56,20 @@
 // MMOs start; MmoForm::kOneStep replaces the free-run copies by one-step predictions of each MMO's
 // observer under A, B, C and U since that change, tested as paths (one_step_mmo.h; at F_ACT at
 // most bias_samples + 4 x W predictions per MMO, bounded by the rewind), restarted when the
-// detector rises again after a quiet window or once they have reached their horizon, from the
-// loss of the u1 loop when it is lost while they run, and, with refine_samples R, on each of the
-// R samples after the start where the detector's change time has moved. Both predict from the FDI's
+// detector rises again after a quiet spell (restart_quiet_samples, by default a window) or once
+// they have reached their horizon, from the loss of the u1 loop when it is lost while they run,
+// and, with refine_samples R, on each of the R samples after the start where the detector's
+// change time has moved. Both predict from the FDI's
 // ring of past samples, with each slot's one-step predictor where FdiTables::predictors gives one
 // (a model trained for one-step accuracy: docs/fdi.md) and the observer's own table otherwise.
 // Neither runs (and the residual output is 0) unless selected.
 //
 // Reconfiguration, eq. (24): when an actuator alarm is confirmed (and reconfiguration is enabled),
 // u1 stops (0 %), the interlock isolates CV1, and h3 passes to the u2 state feedback with integral
-// action, started bumpless from the u2 command in force. A confirmed sensor alarm makes the
-// feedback take the mean of the failed state's two estimates instead of the failed measurement.
+// action, started bumpless from the u2 command in force. A confirmed sensor alarm (eqs.
+// (17)-(18), or a reading frozen for SensorAlarmConfig::frozen_samples) makes the feedback take
+// the mean of the failed state's two estimates instead of the failed measurement and, with
+// exclude_failed_sensor, the valve FDI leave out what reads that sensor (ExcludeFailedSensor).
 //
 // Memory: fixed at compile time by Capacity (dedicated_observer.h) and MaxRewind; the object is
 // 21 observers plus a ring of MaxRewind + 1 samples (with their h3 set points). No heap, no
