@@ -84,18 +84,9 @@ double ScenarioIdentificationBound(const plant::Scenario& s, const ValveFaultRec
                                    double inflow_max_cm3_s, double alpha) {
   const double onset = FirstValveFaultOnset(s);
   if (onset < 0) return -1;
-  for (const plant::ScenarioEvent& e : s.events) {
-    if (e.t_s == onset && e.type == plant::EventType::kValveFault &&
-        e.valve_fault == plant::ValveFault::kControllerFailure) {
-      return s.sim.sample_time_s;  // the loop current falls to 0 mA at the onset
-    }
-  }
+  if (ControllerFailureAt(s, onset)) return s.sim.sample_time_s;
   if (faulty.l1_readings().size() < 2 || faulty.commands().empty()) return -1;
-  plant::Scenario shadow = s;
-  shadow.events.clear();
-  for (const plant::ScenarioEvent& e : s.events) {
-    if (e.type != plant::EventType::kValveFault) shadow.events.push_back(e);
-  }
+  const plant::Scenario shadow = WithoutValveFaults(s);
   CommandReplay replay(&faulty.commands(), shadow.control.u2_held_pct);
   ValveFaultRecorder shadow_readings(onset, shadow.sim.sample_time_s);
   FdiRunOptions o;

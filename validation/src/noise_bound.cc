@@ -64,15 +64,32 @@ double FirstFaultOnset(const plant::Scenario& s) {
   return -1;
 }
 
-plant::Scenario WithoutFaults(const plant::Scenario& s) {
+namespace {
+
+plant::Scenario WithoutEvents(const plant::Scenario& s, bool sensor_faults_too) {
   plant::Scenario twin = s;
   twin.events.clear();
   for (const plant::ScenarioEvent& e : s.events) {
-    if (e.type != plant::EventType::kValveFault && e.type != plant::EventType::kSensorFault) {
-      twin.events.push_back(e);
-    }
+    const bool dropped = e.type == plant::EventType::kValveFault ||
+                         (sensor_faults_too && e.type == plant::EventType::kSensorFault);
+    if (!dropped) twin.events.push_back(e);
   }
   return twin;
+}
+
+}  // namespace
+
+plant::Scenario WithoutFaults(const plant::Scenario& s) { return WithoutEvents(s, true); }
+plant::Scenario WithoutValveFaults(const plant::Scenario& s) { return WithoutEvents(s, false); }
+
+bool ControllerFailureAt(const plant::Scenario& s, double t_s) {
+  for (const plant::ScenarioEvent& e : s.events) {
+    if (e.type == plant::EventType::kValveFault &&
+        e.valve_fault == plant::ValveFault::kControllerFailure && e.t_s == t_s) {
+      return true;
+    }
+  }
+  return false;
 }
 
 void ReadingsRecorder::OnSample(double t_s, const runtime::FdiInput<double>& in,
@@ -88,12 +105,7 @@ double ScenarioNoiseBound(const plant::Scenario& s,
                           const FdiRunOptions& options, double alpha) {
   const double onset = FirstFaultOnset(s);
   if (onset < 0) return -1;
-  for (const plant::ScenarioEvent& e : s.events) {
-    if (e.type == plant::EventType::kValveFault &&
-        e.valve_fault == plant::ValveFault::kControllerFailure && e.t_s == onset) {
-      return s.sim.sample_time_s;  // the loop current falls to 0 mA at the onset
-    }
-  }
+  if (ControllerFailureAt(s, onset)) return s.sim.sample_time_s;
   const plant::Scenario twin = WithoutFaults(s);
   ReadingsRecorder recorder(onset, twin.sim.sample_time_s);
   FdiRunOptions o = options;

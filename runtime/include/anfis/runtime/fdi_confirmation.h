@@ -361,6 +361,7 @@ class FaultConfirmation {
   ActuatorFault candidate() const { return candidate_; }
   // Samples stepped since F_ACT was first seen set, that one included; 0 before.
   std::uint32_t samples_since_f_act() const { return since_f_act_; }
+  // Back to the state after construction, but for the MMOs that count (SetUsable).
   void Reset() {
     since_f_act_ = 0;
     run_.Reset();

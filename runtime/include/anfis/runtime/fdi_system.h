@@ -413,7 +413,6 @@ class FdiSystem {
     since_loop_ok_ = 0;
     excluded_sensor_ = -1;
     excluded_frozen_ = false;
-    for (bool& u : mmo_usable_) u = true;
     ring_head_ = 0;
     ring_count_ = 0;
     for (std::size_t s = 0; s < kNumObserverSlots; ++s) {
@@ -745,16 +744,16 @@ class FdiSystem {
   void ExcludeFailedSensor(int sensor, bool frozen) {
     excluded_sensor_ = sensor;
     excluded_frozen_ = frozen;
+    bool usable[3];
     bool tank1_left = false;
     for (int i = 0; i < 3; ++i) {
-      mmo_usable_[i] = !SlotReads(params_.mmo_observer[i], sensor);
-      tank1_left =
-          tank1_left || (mmo_usable_[i] && ObserverSlotState(params_.mmo_observer[i]) == 0);
+      usable[i] = !SlotReads(params_.mmo_observer[i], sensor);
+      tank1_left = tank1_left || (usable[i] && ObserverSlotState(params_.mmo_observer[i]) == 0);
     }
-    for (int i = 0; i < 3 && !tank1_left; ++i) mmo_usable_[i] = !frozen;
+    for (int i = 0; i < 3 && !tank1_left; ++i) usable[i] = !frozen;
+    confirmation_.SetUsable(usable);
     one_step_.Reset();
     if (confirmation_.alarm() == ActuatorFault::kNone) Rearm();
-    confirmation_.SetUsable(mmo_usable_);
   }
 
   // A valve stuck where the loop holds it is indistinguishable from a disturbance the loop
@@ -936,8 +935,7 @@ class FdiSystem {
     ActuatorDetectorConfig<T> c = params_.actuator;
     c.hold_off = 0;
     actuator_ = ActuatorDetector<T>(c);
-    confirmation_ = FaultConfirmation<T>(params_.confirmation);
-    confirmation_.SetUsable(mmo_usable_);
+    confirmation_.Reset();  // keeps the MMOs that count (ExcludeFailedSensor)
     mmo_active_ = false;
     f_act_samples_ = 0;
   }
@@ -1037,11 +1035,10 @@ class FdiSystem {
   std::uint32_t since_low_ = 0;               // samples since the detection function was quiet
   std::uint32_t since_loop_ok_ = 0;           // samples since the u1 loop current was alive
   T ring_[kRing][kNumObserverSignals] = {};
-  T ring_ref_[kRing] = {};                   // h3 set point of each ring sample, cm
-  T onset_ref_cm_ = T(0);                    // h3 set point at the replay start, cm
-  int excluded_sensor_ = -1;                 // the failed sensor the valve FDI leaves out
-  bool excluded_frozen_ = false;             // ... found frozen (SensorAlarms::frozen)
-  bool mmo_usable_[3] = {true, true, true};  // MMOs eq. (23) counts (ExcludeFailedSensor)
+  T ring_ref_[kRing] = {};        // h3 set point of each ring sample, cm
+  T onset_ref_cm_ = T(0);         // h3 set point at the replay start, cm
+  int excluded_sensor_ = -1;      // the failed sensor the valve FDI leaves out
+  bool excluded_frozen_ = false;  // ... found frozen (SensorAlarms::frozen)
   std::size_t ring_head_ = 0;
   std::size_t ring_count_ = 0;
   ActuatorDetector<T> actuator_{};

@@ -42,6 +42,10 @@ double NoiseLimitedDelay(const plant::Scenario& s, const std::vector<std::array<
 // fault), -1 when it has none; and the scenario without its fault events (the twin).
 double FirstFaultOnset(const plant::Scenario& s);
 plant::Scenario WithoutFaults(const plant::Scenario& s);
+// The scenario without its CV1 fault events (its sensor faults kept), and whether a controller
+// failure starts at t_s (its bound is one sample: the loop current falls to 0 mA at once).
+plant::Scenario WithoutValveFaults(const plant::Scenario& s);
+bool ControllerFailureAt(const plant::Scenario& s, double t_s);
 
 // Records a run's readings L1-L3 from onset_s on, up to its first alarm (actuator or sensor)
 // included: the faulty run's and its twin's, for NoiseLimitedDelay.
