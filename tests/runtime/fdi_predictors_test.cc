@@ -4,12 +4,16 @@
 // models/predictors.json) the one-step residual is h1 less the mean of their series-parallel
 // predictions, sample for sample; and Init refuses a predictor of another x_ij. Also the host
 // side: models/fdi.json names them, FdiObserverSet finds them,
-// and a configuration naming a predictor the models folder lacks is refused at its JSON pointer.
+// and a configuration naming a predictor the models folder lacks is refused at its JSON pointer,
+// as is a change-time slack with an MMO model reading u1 at a lag above 1.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "anfis/core/fdi/fdi_config.h"
@@ -167,6 +171,38 @@ TEST(FdiPredictorsTest, AConfigurationNamingAMissingPredictorIsRefused) {
   const std::string what = ErrorOf([&] { (void)v.set.Tables(c); });
   EXPECT_NE(what.find("/one_step_predictors/2"), std::string::npos) << what;
   EXPECT_NE(what.find("models/observers/one-step/x23.json not found"), std::string::npos) << what;
+}
+
+// The change time's slack (mmo.one_step.change_slack_samples) needs every MMO model to read u1
+// at lag 1 only: a models folder whose x23 reads u1[k-2] is refused at the setting's JSON
+// pointer, naming the observer and the lag; the same folder is accepted without the slack.
+TEST(FdiPredictorsTest, ASlackWithAnMmoModelReadingU1AtLagTwoIsRefused) {
+  namespace fs = std::filesystem;
+  const Variant& v = TheVariant();
+  const fs::path dir = fs::temp_directory_path() / "anfis-fdi-slack-lag-test";
+  fs::remove_all(dir);
+  fs::copy("models/observers", dir, fs::copy_options::recursive);
+  std::stringstream text;
+  text << std::ifstream(dir / "x23.json").rdbuf();
+  std::string json = text.str();
+  const std::string from = "\"signal\": \"u1_pct\",\n      \"lag\": 1,";
+  const std::size_t at = json.find(from);
+  ASSERT_NE(at, std::string::npos);
+  json.replace(at, from.size(), "\"signal\": \"u1_pct\",\n      \"lag\": 2,");
+  std::ofstream(dir / "x23.json") << json;
+  const FdiObserverSet lagged = FdiObserverSet::Load(dir.string(), v.config.sample_time_s,
+                                                     v.config.band_min_cm, v.config.band_max_cm);
+  FdiConfig c = v.config;
+  c.params.one_step_mmo.change_slack_samples = 1;
+  const std::string what = ErrorOf([&] { (void)lagged.Tables(c); });
+  EXPECT_NE(what.find("/mmo/one_step/change_slack_samples"), std::string::npos) << what;
+  EXPECT_NE(what.find("x23"), std::string::npos) << what;
+  EXPECT_NE(what.find("lag 2"), std::string::npos) << what;
+  c.params.one_step_mmo.change_slack_samples = 0;
+  EXPECT_EQ(ErrorOf([&] { (void)lagged.Tables(c); }), "");
+  c.params.one_step_mmo.change_slack_samples = 1;
+  EXPECT_EQ(ErrorOf([&] { (void)v.set.Tables(c); }), "");
+  fs::remove_all(dir);
 }
 
 }  // namespace

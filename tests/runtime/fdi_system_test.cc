@@ -220,6 +220,38 @@ TEST(FdiSystemInitTest, RefusesAnObserverOfAnotherState) {
   }
 }
 
+// The change time's slack takes a hypothesis's residual after any candidate change from the
+// earliest one's: exact only for MMO models reading u1 at lag 1 (one_step_mmo.h). An x23 reading
+// u1[k-2] is refused with a slack, accepted without.
+TEST(FdiSystemInitTest, TheChangeTimesSlackRefusesAnMmoModelReadingU1AtLagTwo) {
+  const FdiObserverSet& set = TheFdi().set;
+  std::vector<runtime::ObserverRegressorRef> regs = set.regressors(runtime::kX23);
+  bool found = false;
+  for (auto& r : regs) {
+    if (r.signal == runtime::ObserverSignal::kU1) {
+      EXPECT_EQ(r.lag, 1u);
+      r.lag = 2;
+      found = true;
+    }
+  }
+  ASSERT_TRUE(found);
+  runtime::ObserverTable<double> table = set.table(runtime::kX23);
+  table.regressors = regs.data();
+  EXPECT_EQ(runtime::ObserverU1MaxLag(table), 2u);
+  FdiTables<double> t = TheFdi().Tables();
+  ASSERT_EQ(t.params.mmo_observer[2], runtime::kX23);
+  t.observers[runtime::kX23] = &table;
+  t.params.one_step_mmo.change_slack_samples = 1;
+  auto fdi = std::make_unique<HostFdiSystem>();
+  EXPECT_EQ(InitWith(t, fdi.get()), FdiInitStatus::kBadObserver);
+  ExpectInert(fdi.get());
+  t.params.one_step_mmo.change_slack_samples = 0;
+  EXPECT_EQ(InitWith(t, fdi.get()), FdiInitStatus::kOk);
+  t.params.one_step_mmo.change_slack_samples = 1;
+  t.observers[runtime::kX23] = &set.table(runtime::kX23);
+  EXPECT_EQ(InitWith(t, fdi.get()), FdiInitStatus::kOk);
+}
+
 // u[k] is computed from the estimates of sample k: an observer reading u1[k] or u2[k] would be
 // an algebraic loop.
 TEST(FdiSystemInitTest, RefusesAnInputOfLagZero) {

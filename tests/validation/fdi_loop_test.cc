@@ -839,7 +839,7 @@ TEST(FdiCalibrationTest, TheCommittedVariantsAreFixedPointsOfTheCalibration) {
     EXPECT_EQ(DumpJson(FdiConfigJson(cal.config)), ReadFile(f.string()))
         << "stale: run anfis calibrate --fdi " << f.string();
   }
-  EXPECT_EQ(files.size(), 5u);
+  EXPECT_EQ(files.size(), 6u);
 }
 
 // The one-step forms (docs/fdi.md, "At the noise limit: the one-step forms"): the

@@ -1,5 +1,6 @@
 #include "anfis/core/fdi/fdi_observers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <utility>
@@ -186,6 +187,23 @@ void FdiObserverSet::RequirePredictors(const FdiConfig& config) const {
                     (predictor_dir_.empty() ? std::string()
                                             : " (" + predictor_dir_ + "/" + FdiObserverNames()[s] +
                                                   ".json not found)"));
+  }
+  // The change time's slack needs every MMO's one-step model to read u1 at lag 1 only
+  // (runtime/one_step_mmo.h; FdiSystem::Init refuses it too).
+  if (config.params.one_step_mmo.change_slack_samples == 0) return;
+  for (const std::uint8_t slot : config.params.mmo_observer) {
+    const bool predictor =
+        has_predictor(slot) &&
+        std::find(config.one_step_predictors.begin(), config.one_step_predictors.end(),
+                  static_cast<int>(slot)) != config.one_step_predictors.end();
+    const auto& table = *tables_[predictor ? 6 + static_cast<size_t>(slot) : slot];
+    const std::size_t lag = runtime::ObserverU1MaxLag(table);
+    if (lag > 1) {
+      throw Error(config.source + ": /mmo/one_step/change_slack_samples",
+                  "the MMO model of " + FdiObserverNames()[slot] + " reads u1 at lag " +
+                      std::to_string(lag) +
+                      "; a slack of the change time needs u1 at lag 1 only (or set it to 0)");
+    }
   }
 }
 

@@ -150,6 +150,17 @@ std::size_t ObserverMaxLag(const ObserverTable<T>& table) {
   return m;
 }
 
+// The largest lag of `table`'s u1 regressors (0: u1 is not read).
+template <typename T>
+std::size_t ObserverU1MaxLag(const ObserverTable<T>& table) {
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < table.model.num_inputs; ++i) {
+    const ObserverRegressorRef& r = table.regressors[i];
+    if (r.signal == ObserverSignal::kU1 && r.lag > m) m = r.lag;
+  }
+  return m;
+}
+
 // The one-step (series-parallel) prediction of sample k by `table`, on a history the caller
 // keeps: history[lag] points at the kNumObserverSignals signals of sample k - lag, lag = 0 ...
 // Capacity::kMaxLag, and every self regressor reads the measured signal `measured_self` (the level

@@ -392,7 +392,8 @@ enum class FdiInitStatus : std::uint8_t {
   kOk = 0,
   kBadObserver,    // null, does not fit Capacity, invalid, declares another x_ij than the
                    // slot's (ObserverTable::state/sensor), reads a level other than the slot's
-                   // sensor, or a u lag of 0
+                   // sensor, or a u lag of 0; or, with change_slack_samples > 0, an MMO's
+                   // one-step model reads u1 at a lag above 1
   kBadParameters,  // thresholds, MMO slots, rewind, controllers or levels invalid
 };
 
@@ -430,6 +431,13 @@ class FdiSystem {
     if (!ParametersValid(tables.params) || !LevelsFinite(h_cm) || !IsFinite(u1_pct) ||
         !IsFinite(u2_pct)) {
       return FdiInitStatus::kBadParameters;
+    }
+    // The change time's slack takes a hypothesis's residual after any candidate change from the
+    // earliest one's, which is exact only when u1 enters at lag 1 (one_step_mmo.h).
+    for (int i = 0; tables.params.one_step_mmo.change_slack_samples > 0 && i < 3; ++i) {
+      if (ObserverU1MaxLag(*predictors_[tables.params.mmo_observer[i]]) > 1) {
+        return FdiInitStatus::kBadObserver;
+      }
     }
     params_ = tables.params;
     actuator_ = ActuatorDetector<T>(params_.actuator);
@@ -564,8 +572,8 @@ class FdiSystem {
           // knee far better than the first one): the paths restart from it when it moved.
           --os_refine_left_;
           const std::uint32_t change = OneStepChange();
-          if (change != os_since_ + 1) {
-            BeginOneStepPaths(change);
+          if (change != os_since_ + 1 - os_slack_) {
+            BeginOneStepPaths(change, params_.one_step_mmo.change_slack_samples);
           } else {
             StepOneStepMmo();
           }
@@ -833,14 +841,22 @@ class FdiSystem {
     os_refine_left_ = loop_lost_at_start || params_.detection != DetectionFunction::kOneStep
                           ? 0u
                           : params_.one_step_mmo.refine_samples;
-    BeginOneStepPaths(loop_lost_at_start ? since_loop_ok_ : OneStepChange());
+    if (loop_lost_at_start) {
+      BeginOneStepPaths(since_loop_ok_, 0);
+    } else {
+      BeginOneStepPaths(OneStepChange(), params_.one_step_mmo.change_slack_samples);
+    }
   }
 
-  // The paths from a change `change` samples back (see StartOneStepMmo).
-  void BeginOneStepPaths(std::uint32_t change) {
+  // The paths from a change `change` samples back, known to +-slack samples: they start `slack`
+  // samples before it (see StartOneStepMmo), within the ring's reach.
+  void BeginOneStepPaths(std::uint32_t change, std::uint32_t slack) {
     const std::size_t reach = RingReach();
     if (change > reach) change = static_cast<std::uint32_t>(reach);
-    os_since_ = change;
+    const std::uint32_t start =
+        change + slack <= reach ? change + slack : static_cast<std::uint32_t>(reach);
+    os_slack_ = start - change;
+    os_since_ = start;
     onset_ref_cm_ = ring_ref_[(ring_head_ + kRing - change) % kRing];
     // A reading's variance: half the one-sample window's (the detector's running estimate).
     const T variance = T(0.5) * one_step_.variance();
@@ -856,7 +872,7 @@ class FdiSystem {
       T sum_of_partials = T(0);
       std::size_t n = 0;
       const std::size_t lag = ObserverMaxLag(*predictors_[params_.mmo_observer[i]]);
-      for (std::size_t back = change; back + lag <= reach && n < params_.one_step.bias_samples;
+      for (std::size_t back = start; back + lag <= reach && n < params_.one_step.bias_samples;
            ++back, ++n) {
         sum_of_partials += sum;
         sum += RingAt(back)[state] - OneStepPrediction(i, kMmoModelU, back, 0);
@@ -865,8 +881,8 @@ class FdiSystem {
       const T bias = n > 0 ? sum / count : T(0);
       const T anchor =
           n > 0 ? -(sum_of_partials - bias * count * (count - T(1)) / T(2)) / count : T(0);
-      os_mmo_[i].Start(anchor, bias, variance);
-      for (std::size_t back = change; back-- > 0;) AddOneStepSample(i, back, change - back);
+      os_mmo_[i].Start(anchor, bias, variance, os_slack_);
+      for (std::size_t back = start; back-- > 0;) AddOneStepSample(i, back, start - back);
     }
   }
 
@@ -875,13 +891,16 @@ class FdiSystem {
     for (int i = 0; i < 3; ++i) AddOneStepSample(i, 0, os_since_);
   }
 
-  // Ring sample `back`, `since` samples after the change, into MMO i's paths.
+  // Ring sample `back`, `since` samples after the paths' start, into MMO i's paths (C's change
+  // is at the knee, os_slack_ samples after the start).
   void AddOneStepSample(int i, std::size_t back, std::size_t since) {
     const int state = ObserverSlotState(params_.mmo_observer[i]);
     const T h = RingAt(back)[state];
     T residual[kMmoNumModels];
     for (int m = 0; m < kMmoNumModels; ++m) {
-      os_prediction_[i][m] = OneStepPrediction(i, m, back, since);
+      const std::size_t since_m =
+          m != kMmoModelC ? since : (since > os_slack_ ? since - os_slack_ : 0);
+      os_prediction_[i][m] = OneStepPrediction(i, m, back, since_m);
       residual[m] = h - os_prediction_[i][m];
     }
     os_mmo_[i].Add(residual, params_.one_step_mmo.horizon_samples);
@@ -1027,7 +1046,8 @@ class FdiSystem {
   bool mmo_rejected_[3][kMmoNumModels] = {};  // the model's error exceeded its threshold
   OneStepMmo<T> os_mmo_[3];                   // the one-step form's paths
   T os_prediction_[3][kMmoNumModels] = {};    // their newest predictions, cm
-  std::uint32_t os_since_ = 0;                // samples since the change (one-step form)
+  std::uint32_t os_since_ = 0;                // samples since the paths' start (one-step form)
+  std::uint32_t os_slack_ = 0;                // samples from the paths' start to the knee
   std::uint32_t os_quiet_samples_ = 0;        // samples the detector has been below threshold
   std::uint32_t os_refine_left_ = 0;          // samples left to re-estimate the change time
   bool os_loop_lost_ = false;                 // the paths started at the loss of the u1 loop

@@ -20,6 +20,7 @@
 // | C's error, its difference known to +-rho (cm^2) | SSE_C = min_{|s| <= rho} sum_m (E_C(m) - c - s D_C(m))^2 (rho = 0: the plain sum) | - |
 // | free step G (cm^2) | SSE_G = min_{|d| <= d_max, |s| <= rho} sum_m (E_U(m) - c - d m - s D_C(m))^2: a constant flow change (a drain or inflow) of at most d_max, the loop's moves since tau known to +-rho | - |
 // | log-likelihood ratio | L(Y : X) = (SSE_Y - SSE_X) / (2 sigma^2), sigma^2 the variance of a reading | - |
+// | change-time slack J | the paths start J samples before the knee; A, B: SSE_X = min over k = 0 ... 2J of the path with e_U up to sample k and e_X after; G: the same k in its ramp d max(0, m - k); C from the knee (k = J); J = 0: the knee alone | Start, Add |
 // | rejection, eq. (22) | b_X = f_X > Gamma_X; b_B also when L(B : A) >= separation_llr (b_A when L(A : B) >=) | MmoDecision::b |
 // clang-format on
 //
@@ -69,6 +70,8 @@ namespace anfis::runtime {
 constexpr std::uint32_t kOneStepMmoMaxHorizon = 600;  // samples
 constexpr double kOneStepMmoPathLimitCm = 1000.0;
 constexpr std::uint32_t kOneStepMmoMaxRefine = 30;  // samples
+constexpr std::uint32_t kOneStepMmoMaxSlack = 3;    // samples
+constexpr std::uint32_t kOneStepMmoMaxCandidates = 2 * kOneStepMmoMaxSlack + 1;
 
 template <typename T>
 struct OneStepMmoConfig {
@@ -83,14 +86,22 @@ struct OneStepMmoConfig {
   // Q: while the paths run, a rise of the detector after Q quiet samples is a new change and the
   // paths restart from it (fdi_system.h), 0 ... kOneStepMmoMaxHorizon (0 = the detector's window).
   std::uint32_t restart_quiet_samples;
+  // J: the change time is known to +-J samples. The paths start J samples before the detector's
+  // knee, and A, B and G each take the best of the 2J + 1 change times knee - J ... knee + J
+  // (a generalised likelihood ratio over the change time; C keeps the knee), 0 ...
+  // kOneStepMmoMaxSlack (0 = the knee alone).
+  std::uint32_t change_slack_samples;
 };
 
 template <typename T>
 class OneStepMmo {
  public:
   // A new path after a change: anchor c (cm), bias b (cm/sample), reading variance sigma^2 (cm^2,
-  // > 0; a non-positive or non-finite one gives decisions that identify nothing).
-  void Start(T anchor_cm, T bias_cm, T variance_cm2) {
+  // > 0; a non-positive or non-finite one gives decisions that identify nothing), and the slack J
+  // of the change time (the path starts J samples before the knee; 0 when the change is known,
+  // at most kOneStepMmoMaxSlack).
+  void Start(T anchor_cm, T bias_cm, T variance_cm2, std::uint32_t slack = 0) {
+    slack_ = slack < kOneStepMmoMaxSlack ? slack : kOneStepMmoMaxSlack;
     // Both within the path's limit (a path is clamped to it), so every error stays finite.
     anchor_ = Limit(anchor_cm);
     bias_ = Limit(bias_cm);
@@ -100,12 +111,18 @@ class OneStepMmo {
       path_[x] = T(0);
       sse_[x] = T(0);
     }
+    for (std::uint32_t k = 0; k < kOneStepMmoMaxCandidates; ++k) {
+      for (int x = 0; x < 2; ++x) {
+        cand_path_[x][k] = T(0);
+        cand_sse_[x][k] = T(0);
+      }
+      sum_r_dc_[k] = T(0);
+      sum_r_u_[k] = T(0);
+      sum_rr_[k] = T(0);
+    }
     predicted_c_ = T(0);
     sum_ed_c_ = T(0);
     sum_dd_c_ = T(0);
-    sum_m_dc_ = T(0);
-    sum_m_u_ = T(0);
-    sum_mm_ = T(0);
   }
 
   // One sample's residuals e_X = h - h^_X (cm), X = A, B, C, U; ignored beyond the horizon.
@@ -115,24 +132,37 @@ class OneStepMmo {
       if (!IsFinite(residual_cm[x])) return;
     }
     ++samples_;
-    const T m = static_cast<T>(samples_);
-    const T limit = static_cast<T>(kOneStepMmoPathLimitCm);
+    const T e_u = residual_cm[kMmoModelU];
+    // Up to the knee (the first J samples) C is the actual input; A and B: see below.
+    const T e_c = samples_ <= slack_ ? e_u : residual_cm[kMmoModelC];
+    const T e[kMmoNumModels] = {residual_cm[kMmoModelA], residual_cm[kMmoModelB], e_c, e_u};
     for (int x = 0; x < kMmoNumModels; ++x) {
-      T p = path_[x] + (residual_cm[x] - bias_);
-      p = p > limit ? limit : (p < -limit ? -limit : p);
-      path_[x] = p;
-      const T d = p - anchor_;
+      path_[x] = Limit(path_[x] + (e[x] - bias_));
+      const T d = path_[x] - anchor_;
       sse_[x] += d * d;
     }
+    // A and B from each candidate change k samples after the path's start (the knee is k = J):
+    // the actual input's residual up to it, the hypothesis's after.
+    const std::uint32_t candidates = 2 * slack_ + 1;
+    for (int x = 0; x < 2; ++x) {
+      for (std::uint32_t k = 0; k < candidates; ++k) {
+        const T p = Limit(cand_path_[x][k] + ((samples_ <= k ? e_u : e[x]) - bias_));
+        cand_path_[x][k] = p;
+        cand_sse_[x][k] += (p - anchor_) * (p - anchor_);
+      }
+    }
     // D_C = E_U - E_C: the difference of the two predictions, summed.
-    T q = predicted_c_ + (residual_cm[kMmoModelU] - residual_cm[kMmoModelC]);
-    q = q > limit ? limit : (q < -limit ? -limit : q);
+    const T q = Limit(predicted_c_ + (e_u - e_c));
     predicted_c_ = q;
     sum_ed_c_ += (path_[kMmoModelC] - anchor_) * q;
     sum_dd_c_ += q * q;
-    sum_m_dc_ += m * q;
-    sum_m_u_ += m * (path_[kMmoModelU] - anchor_);
-    sum_mm_ += m * m;
+    // G's ramp from each candidate change: r = max(0, m - k).
+    for (std::uint32_t k = 0; k < candidates; ++k) {
+      const T r = samples_ > k ? static_cast<T>(samples_ - k) : T(0);
+      sum_r_dc_[k] += r * q;
+      sum_r_u_[k] += r * (path_[kMmoModelU] - anchor_);
+      sum_rr_[k] += r * r;
+    }
   }
 
   std::uint32_t samples() const { return samples_; }
@@ -147,7 +177,8 @@ class OneStepMmo {
               IsFinite(c.disturbance_max_cm);
     T sse[kMmoNumModels];
     for (int x = 0; x < kMmoNumModels; ++x) {
-      sse[x] = x == kMmoModelC ? ToleratedCError(c.u1_move_tolerance) : sse_[x];
+      sse[x] = x == kMmoModelC ? ToleratedCError(c.u1_move_tolerance)
+                               : (x == kMmoModelU ? sse_[x] : BestCandidateError(x));
       d.f[x] = samples_ > 0 ? std::sqrt(sse[x] / static_cast<T>(samples_)) : T(0);
       d.b[x] = !(d.f[x] <= g[x]);
     }
@@ -162,7 +193,11 @@ class OneStepMmo {
       d.b[kMmoModelB] = llr_b >= c.separation_llr;
       d.b[kMmoModelA] = -llr_b >= c.separation_llr;
     }
-    const T sse_g = FreeStepError(c.disturbance_max_cm, c.u1_move_tolerance);
+    T sse_g = FreeStepError(0, c.disturbance_max_cm, c.u1_move_tolerance);
+    for (std::uint32_t k = 1; k <= 2 * slack_; ++k) {
+      const T v = FreeStepError(k, c.disturbance_max_cm, c.u1_move_tolerance);
+      sse_g = v < sse_g ? v : sse_g;
+    }
     for (int x = kMmoModelA; x <= kMmoModelC; ++x) {
       bool out = !d.b[x];
       for (int y = 0; y < kMmoNumModels && out; ++y) {
@@ -176,6 +211,15 @@ class OneStepMmo {
   }
 
  private:
+  // SSE of A or B at the best of the 2J + 1 change times.
+  T BestCandidateError(int x) const {
+    T best = cand_sse_[x][0];
+    for (std::uint32_t k = 1; k <= 2 * slack_; ++k) {
+      best = cand_sse_[x][k] < best ? cand_sse_[x][k] : best;
+    }
+    return best;
+  }
+
   // SSE_C with |s| <= rho (rho <= 0 or no D_C yet: the plain sum).
   T ToleratedCError(T rho) const {
     const T plain = sse_[kMmoModelC];
@@ -190,15 +234,15 @@ class OneStepMmo {
   // rho > 0, less s D_C with |s| <= rho (the loop's moves since the change, known to +-rho as
   // C's departure is): a convex quadratic in (d, s) minimised over the box, whose minimum is the
   // free one when inside it or else the best of the four edges' (each a clamped 1-D minimum).
-  T FreeStepError(T d_max, T rho) const {
+  T FreeStepError(std::uint32_t k, T d_max, T rho) const {
     const T syy = sse_[kMmoModelU];
-    if (!(sum_mm_ > T(0))) return syy;
+    if (!(sum_rr_[k] > T(0))) return syy;
     const bool bounded = d_max > T(0);
-    const T smy = sum_m_u_, smm = sum_mm_;
+    const T smy = sum_r_u_[k], smm = sum_rr_[k];
     const bool scaled = rho > T(0) && sum_dd_c_ > T(0);
     const T sqq = scaled ? sum_dd_c_ : T(0);
     const T sqy = scaled ? sum_ed_c_ + sum_dd_c_ : T(0);  // sum (E_U - c) D_C, E_U = E_C + D_C
-    const T smq = scaled ? sum_m_dc_ : T(0);
+    const T smq = scaled ? sum_r_dc_[k] : T(0);
     const T s_lim = scaled ? rho : T(0);
     const auto clamp = [](T v, T lim) { return v > lim ? lim : (v < -lim ? -lim : v); };
     const auto clamp_d = [&](T d) { return bounded ? clamp(d, d_max) : d; };
@@ -241,15 +285,18 @@ class OneStepMmo {
   T anchor_ = T(0);
   T bias_ = T(0);
   T variance_ = T(0);
+  std::uint32_t slack_ = 0;  // J
   std::uint32_t samples_ = 0;
-  T path_[kMmoNumModels] = {};
+  T path_[kMmoNumModels] = {};  // A and B from the path's start, C from the knee, U
   T sse_[kMmoNumModels] = {};
-  T predicted_c_ = T(0);  // D_C(m), cm
-  T sum_ed_c_ = T(0);     // sum (E_C(m) - c) D_C(m)
-  T sum_dd_c_ = T(0);     // sum D_C(m)^2
-  T sum_m_dc_ = T(0);     // sum m D_C(m)
-  T sum_m_u_ = T(0);      // sum m (E_U(m) - c)
-  T sum_mm_ = T(0);       // sum m^2
+  T cand_path_[2][kOneStepMmoMaxCandidates] = {};  // A, B from each candidate change k
+  T cand_sse_[2][kOneStepMmoMaxCandidates] = {};
+  T predicted_c_ = T(0);                       // D_C(m), cm
+  T sum_ed_c_ = T(0);                          // sum (E_C(m) - c) D_C(m)
+  T sum_dd_c_ = T(0);                          // sum D_C(m)^2
+  T sum_r_dc_[kOneStepMmoMaxCandidates] = {};  // sum r_k(m) D_C(m), r_k(m) = max(0, m - k)
+  T sum_r_u_[kOneStepMmoMaxCandidates] = {};   // sum r_k(m) (E_U(m) - c)
+  T sum_rr_[kOneStepMmoMaxCandidates] = {};    // sum r_k(m)^2
 };
 
 }  // namespace anfis::runtime
