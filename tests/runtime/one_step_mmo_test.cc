@@ -52,7 +52,7 @@ TYPED_TEST(OneStepMmoTest, PathsAndErrorsByHand) {
   // Paths: A 0, 0; B 1, 2; C 2, 4; U 3, 6; errors about the anchor 0.5.
   EXPECT_NEAR(m.deviation(kMmoModelA), -0.5, 1e-6);
   EXPECT_NEAR(m.deviation(kMmoModelU), 5.5, 1e-5);
-  const OneStepMmoConfig<T> c{T(16), T(0), T(0), 10, T(0), 0, 0, 0};
+  const OneStepMmoConfig<T> c{T(16), T(0), T(0), 10, T(0), 0, 0, 0, 0};
   const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), c);
   ASSERT_TRUE(d.valid);
   EXPECT_NEAR(d.f[kMmoModelA], 0.5, 1e-6);                             // sqrt((0.25 + 0.25) / 2)
@@ -76,11 +76,11 @@ TYPED_TEST(OneStepMmoTest, CloseHypothesesStayUndecided) {
     const T r[kMmoNumModels] = {T(0), T(5), T(0.02), T(5)};
     m.Add(r, 100);
   }
-  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100, T(0), 0, 0, 0});
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100, T(0), 0, 0, 0, 0});
   EXPECT_FALSE(d.identified[kMmoModelA]);
   EXPECT_FALSE(d.identified[kMmoModelC]);
   // With a separation of 1 the evidence suffices.
-  EXPECT_TRUE(NamesA<T>(m, {T(1), T(0), T(0), 100, T(0), 0, 0, 0}));
+  EXPECT_TRUE(NamesA<T>(m, {T(1), T(0), T(0), 100, T(0), 0, 0, 0, 0}));
 }
 
 // A closed and a fully open valve both within Gamma: the one that explains the level worse by
@@ -96,19 +96,19 @@ TYPED_TEST(OneStepMmoTest, TheWorseOfAAndBIsOutByTheSeparation) {
     const T r[kMmoNumModels] = {T(0), T(0.02), T(0.01), T(0.5)};
     m.Add(r, 100);
   }
-  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100, T(0), 0, 0, 0});
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100, T(0), 0, 0, 0, 0});
   EXPECT_NEAR(d.f[kMmoModelB], 0.02 * std::sqrt(385.0 / 10.0), 1e-5);  // within Gamma
   EXPECT_FALSE(d.b[kMmoModelA]);
   EXPECT_TRUE(d.b[kMmoModelB]);
   EXPECT_FALSE(d.b[kMmoModelC]);           // C is not tested against A by this rule
   EXPECT_FALSE(d.identified[kMmoModelA]);  // C is within the separation of A
   // Below the separation both stay in.
-  const MmoDecision<T> e = m.Decide(Gamma<T>(T(1)), {T(40), T(0), T(0), 100, T(0), 0, 0, 0});
+  const MmoDecision<T> e = m.Decide(Gamma<T>(T(1)), {T(40), T(0), T(0), 100, T(0), 0, 0, 0, 0});
   EXPECT_FALSE(e.b[kMmoModelA]);
   EXPECT_FALSE(e.b[kMmoModelB]);
   // B beyond its Gamma is out by eq. (22) alone; A stays in.
   const MmoDecision<T> g =
-      m.Decide({T(1), T(0.01), T(1), T(1)}, {T(40), T(0), T(0), 100, T(0), 0, 0, 0});
+      m.Decide({T(1), T(0.01), T(1), T(1)}, {T(40), T(0), T(0), 100, T(0), 0, 0, 0, 0});
   EXPECT_FALSE(g.b[kMmoModelA]);
   EXPECT_TRUE(g.b[kMmoModelB]);
 }
@@ -118,8 +118,8 @@ TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) 
   // U's residual is a constant 0.1 cm per sample (a free step fits it exactly); A's is 0: A
   // explains the path, but no better than the free step.
   const OneStepMmo<T> m = ConstantStepPaths(T(0.1), 10);
-  EXPECT_TRUE(NamesA<T>(m, {T(4), T(0), T(0), 100, T(0), 0, 0, 0}));
-  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0), 100, T(0), 0, 0, 0}));
+  EXPECT_TRUE(NamesA<T>(m, {T(4), T(0), T(0), 100, T(0), 0, 0, 0, 0}));
+  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0), 100, T(0), 0, 0, 0, 0}));
 }
 
 // With the free step bounded by d_max, a step larger than any disturbance is a valve fault by
@@ -129,14 +129,14 @@ TYPED_TEST(OneStepMmoTest, AConstantStepIsNotAValveFaultWithTheDisturbanceTest) 
 TYPED_TEST(OneStepMmoTest, ABoundedFreeStepTellsAValveByTheSizeOfItsStep) {
   using T = TypeParam;
   const OneStepMmo<T> m = ConstantStepPaths(T(0.1), 10);
-  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0), 100, T(0), 0, 0, 0}));
-  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0.2), 100, T(0), 0, 0, 0}));
-  EXPECT_TRUE(NamesA<T>(m, {T(4), T(4), T(0.04), 100, T(0), 0, 0, 0}));
-  EXPECT_FALSE(NamesA<T>(m, {T(4), T(300), T(0.04), 100, T(0), 0, 0, 0}));
+  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0), 100, T(0), 0, 0, 0, 0}));
+  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0.2), 100, T(0), 0, 0, 0, 0}));
+  EXPECT_TRUE(NamesA<T>(m, {T(4), T(4), T(0.04), 100, T(0), 0, 0, 0, 0}));
+  EXPECT_FALSE(NamesA<T>(m, {T(4), T(300), T(0.04), 100, T(0), 0, 0, 0, 0}));
   // A step within the bound stays a disturbance: U's residual 0.03 cm per sample, A's 0.
   const OneStepMmo<T> small = ConstantStepPaths(T(0.03), 40);
-  EXPECT_TRUE(NamesA<T>(small, {T(4), T(0), T(0.04), 100, T(0), 0, 0, 0}));
-  EXPECT_FALSE(NamesA<T>(small, {T(4), T(4), T(0.04), 100, T(0), 0, 0, 0}));
+  EXPECT_TRUE(NamesA<T>(small, {T(4), T(0), T(0.04), 100, T(0), 0, 0, 0, 0}));
+  EXPECT_FALSE(NamesA<T>(small, {T(4), T(4), T(0.04), 100, T(0), 0, 0, 0, 0}));
 }
 
 // C's departure known to +-rho: the level departs from U's path by 0.1 cm per sample, C predicts
@@ -153,22 +153,23 @@ TYPED_TEST(OneStepMmoTest, CsDepartureKnownWithinAToleranceFitsAnOverstatedGain)
     m.Add(r, 100);
   }
   const T sum_mm_over_m = T(30 * 31 * 61 / 6) / T(30);
-  const MmoDecision<T> plain = m.Decide(Gamma<T>(T(0.05)), {T(16), T(0), T(0), 100, T(0), 0, 0, 0});
+  const MmoDecision<T> plain =
+      m.Decide(Gamma<T>(T(0.05)), {T(16), T(0), T(0), 100, T(0), 0, 0, 0, 0});
   EXPECT_NEAR(plain.f[kMmoModelC], 0.01 * std::sqrt(sum_mm_over_m), 1e-4);
   EXPECT_FALSE(plain.identified[kMmoModelC]);
   const MmoDecision<T> tight =
-      m.Decide(Gamma<T>(T(0.05)), {T(16), T(0), T(0), 100, T(0.05), 0, 0, 0});
+      m.Decide(Gamma<T>(T(0.05)), {T(16), T(0), T(0), 100, T(0.05), 0, 0, 0, 0});
   EXPECT_NEAR(tight.f[kMmoModelC], 0.0045 * std::sqrt(sum_mm_over_m), 1e-4);
   EXPECT_FALSE(tight.identified[kMmoModelC]);
   const MmoDecision<T> wide =
-      m.Decide(Gamma<T>(T(0.05)), {T(16), T(0), T(0), 100, T(0.2), 0, 0, 0});
+      m.Decide(Gamma<T>(T(0.05)), {T(16), T(0), T(0), 100, T(0.2), 0, 0, 0, 0});
   EXPECT_NEAR(wide.f[kMmoModelC], 0.0, 1e-3);
   EXPECT_TRUE(wide.identified[kMmoModelC]);
   EXPECT_EQ(wide.f[kMmoModelA], plain.f[kMmoModelA]);
   EXPECT_EQ(wide.f[kMmoModelB], plain.f[kMmoModelB]);
   // A tolerance that is not finite makes the decision invalid.
   EXPECT_FALSE(m.Decide(Gamma<T>(T(0.05)),
-                        {T(16), T(0), T(0), 100, std::numeric_limits<T>::quiet_NaN(), 0, 0, 0})
+                        {T(16), T(0), T(0), 100, std::numeric_limits<T>::quiet_NaN(), 0, 0, 0, 0})
                    .valid);
 }
 
@@ -187,10 +188,10 @@ TYPED_TEST(OneStepMmoTest, TheFreeStepAllowsForTheModelsErrorOnTheLoopsMoves) {
     const T r[kMmoNumModels] = {T(0), T(3), e_u - move, e_u};
     m.Add(r, 100);
   }
-  EXPECT_TRUE(NamesA<T>(m, {T(4), T(4), T(0.04), 100, T(0), 0, 0, 0}));
-  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0.04), 100, T(0.25), 0, 0, 0}));
+  EXPECT_TRUE(NamesA<T>(m, {T(4), T(4), T(0.04), 100, T(0), 0, 0, 0, 0}));
+  EXPECT_FALSE(NamesA<T>(m, {T(4), T(4), T(0.04), 100, T(0.25), 0, 0, 0, 0}));
   // Without the disturbance test A is named either way.
-  EXPECT_TRUE(NamesA<T>(m, {T(4), T(0), T(0.04), 100, T(0.25), 0, 0, 0}));
+  EXPECT_TRUE(NamesA<T>(m, {T(4), T(0), T(0.04), 100, T(0.25), 0, 0, 0, 0}));
 }
 
 TYPED_TEST(OneStepMmoTest, TheHorizonEndsThePath) {
@@ -213,7 +214,7 @@ TYPED_TEST(OneStepMmoTest, TheHorizonEndsThePath) {
 // shifted so that the change is at the path's start, slack 0 and slack 1 decide alike.
 TYPED_TEST(OneStepMmoTest, TheChangeTimesSlackFitsAChangeTheKneePlacedEarly) {
   using T = TypeParam;
-  const OneStepMmoConfig<T> c{T(16), T(16), T(0.02), 100, T(0), 0, 0, 1};
+  const OneStepMmoConfig<T> c{T(16), T(16), T(0.02), 100, T(0), 0, 0, 0, 1};
   const MmoThresholds<T> gamma{T(1), T(0.1), T(1), T(1)};
   const auto paths = [](std::uint32_t slack, int late) {
     OneStepMmo<T> m;
@@ -260,12 +261,12 @@ TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
   m.Add(skipped, 100);
   EXPECT_EQ(m.samples(), 0u);
   EXPECT_FALSE(
-      m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100, T(0), 0, 0, 0}).valid);  // no sample yet
+      m.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 100, T(0), 0, 0, 0, 0}).valid);  // no sample yet
   for (int k = 0; k < 600; ++k) {
     const T r[kMmoNumModels] = {huge, -huge, huge / T(3), T(1e30)};
     m.Add(r, kOneStepMmoMaxHorizon);
   }
-  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(16), T(0), 600, T(0), 0, 0, 0});
+  const MmoDecision<T> d = m.Decide(Gamma<T>(T(1)), {T(16), T(16), T(0), 600, T(0), 0, 0, 0, 0});
   ASSERT_TRUE(d.valid);
   for (int x = 0; x < kMmoNumModels; ++x) {
     EXPECT_TRUE(std::isfinite(static_cast<double>(d.f[x]))) << x;
@@ -278,7 +279,7 @@ TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
     const T r[kMmoNumModels] = {T(0), T(1), T(1), T(1)};
     far.Add(r, kOneStepMmoMaxHorizon);
   }
-  const MmoDecision<T> e = far.Decide(Gamma<T>(T(1)), {T(16), T(16), T(0), 600, T(0), 0, 0, 0});
+  const MmoDecision<T> e = far.Decide(Gamma<T>(T(1)), {T(16), T(16), T(0), 600, T(0), 0, 0, 0, 0});
   for (int x = 0; x < kMmoNumModels; ++x) {
     EXPECT_TRUE(std::isfinite(static_cast<double>(e.f[x]))) << x;
   }
@@ -287,7 +288,8 @@ TYPED_TEST(OneStepMmoTest, NonFiniteAndHugeResidualsKeepEverythingFinite) {
   bad_variance.Add(skipped, 10);
   const T ok[kMmoNumModels] = {T(0), T(1), T(1), T(1)};
   bad_variance.Add(ok, 10);
-  EXPECT_FALSE(bad_variance.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 10, T(0), 0, 0, 0}).valid);
+  EXPECT_FALSE(
+      bad_variance.Decide(Gamma<T>(T(1)), {T(16), T(0), T(0), 10, T(0), 0, 0, 0, 0}).valid);
 }
 
 }  // namespace

@@ -806,6 +806,36 @@ TEST(FdiOneStepTest, ARiseAfterAShortQuietSpellRestartsThePaths) {
   }
 }
 
+// Scenario 344 of the default campaign: a tank-1 drain opens at 494 s, F_ACT rises at 500 s and
+// the paths run from the drain; the valve sticks closed at 531 s while the detector stays above
+// its threshold, so no quiet spell restarts them, and every valve hypothesis is out along them
+// (the loop's compensation of the drain is no closed, open or frozen valve). Without
+// restart_later_knee_samples no valve fault is named until the paths reach their horizon, when
+// the command has saturated and the onset lies before the new paths; with the committed
+// setting the detector's later knee restarts the paths near the fault and A is named.
+TEST(FdiOneStepTest, ALaterKneeRestartsPathsEveryHypothesisLeft) {
+  const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
+  const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, 344));
+  const FdiConfig& committed = TheFdi().config;
+  ASSERT_GT(committed.params.one_step_mmo.restart_later_knee_samples, 0u);
+  for (const std::uint32_t k : {0u, committed.params.one_step_mmo.restart_later_knee_samples}) {
+    SCOPED_TRACE("restart_later_knee_samples " + std::to_string(k));
+    FdiConfig c = committed;
+    c.params.one_step_mmo.restart_later_knee_samples = k;
+    const HostFactory factory(&TheFdi().set, c);
+    const std::unique_ptr<LoopFdi> fdi = factory.Make(true);
+    const FdiRunSummary sum = RunFdiScenario(s, fdi.get(), FdiRunOptions{});
+    ASSERT_LT(sum.detection_s, 531.0);  // F_ACT from before the fault
+    if (k == 0) {
+      EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kNone);
+    } else {
+      EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kStuckAtMinimum);
+      EXPECT_LE(sum.alarm_s, 531.0 + 40.0);  // 563 s; the horizon restart comes at about 615 s
+    }
+    EXPECT_EQ(sum.false_alarms, 0);
+  }
+}
+
 // Scenario 749 of the default campaign: L1's reading freezes at 363 s. The frozen-reading test
 // names L1 after frozen_samples samples; the reading carries nothing from then on, every MMO on
 // tank 1 reads it, so no valve fault is named (before the test and the exclusion of a frozen

@@ -359,6 +359,8 @@ class FaultConfirmation {
   }
   // This sample's candidate, before persistence, F_ACT and hold-off (for diagnostics).
   ActuatorFault candidate() const { return candidate_; }
+  // Whether MMO i counts in eq. (23) (SetUsable; all three by default).
+  bool usable(int i) const { return i >= 0 && i < 3 && usable_[i]; }
   // Samples stepped since F_ACT was first seen set, that one included; 0 before.
   std::uint32_t samples_since_f_act() const { return since_f_act_; }
   // Back to the state after construction, but for the MMOs that count (SetUsable).

@@ -109,6 +109,7 @@ constexpr FdiChoices kFdiFuModeChoices = {"::anfis::runtime::FuMode",
   X(kMmoU1MoveTolerance, "/mmo/one_step/u1_move_tolerance", one_step_mmo.u1_move_tolerance, 1, 1, kReal, 0, 1, kFdiOptional, 0, kNone, nullptr) \
   X(kMmoRefine, "/mmo/one_step/refine_samples", one_step_mmo.refine_samples, 1, 1, kCount, 0, kOneStepMmoMaxRefine, kFdiOptional, 0, kNone, nullptr) \
   X(kMmoRestartQuiet, "/mmo/one_step/restart_quiet_samples", one_step_mmo.restart_quiet_samples, 1, 1, kCount, 0, kOneStepMmoMaxHorizon, kFdiOptional, 0, kNone, nullptr) \
+  X(kMmoRestartLaterKnee, "/mmo/one_step/restart_later_knee_samples", one_step_mmo.restart_later_knee_samples, 1, 1, kCount, 0, kOneStepMmoMaxHorizon, kFdiOptional, 0, kNone, nullptr) \
   X(kMmoChangeSlack, "/mmo/one_step/change_slack_samples", one_step_mmo.change_slack_samples, 1, 1, kCount, 0, kOneStepMmoMaxSlack, kFdiOptional, 0, kNone, nullptr) \
   X(kGammaA, "/mmo/thresholds_cm/#/a", mmo_thresholds[i].gamma_a, 3, 1, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, nullptr) \
   X(kGammaB, "/mmo/thresholds_cm/#/b", mmo_thresholds[i].gamma_b, 3, 1, kReal, 0, kFdiInf, kFdiLoOpen, 0, kNone, nullptr) \

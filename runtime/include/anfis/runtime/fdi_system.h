@@ -58,8 +58,9 @@
 // most bias_samples + 4 x W predictions per MMO, bounded by the rewind), restarted when the
 // detector rises again after a quiet spell (restart_quiet_samples, by default a window) or once
 // they have reached their horizon, from the loss of the u1 loop when it is lost while they run,
-// and, with refine_samples R, on each of the R samples after the start where the detector's
-// change time has moved. Both predict from the FDI's
+// with refine_samples R, on each of the R samples after the start where the detector's change
+// time has moved, and, with restart_later_knee_samples K, when every valve hypothesis is out
+// while the detector's knee lies K or more samples after their start. Both predict from the FDI's
 // ring of past samples, with each slot's one-step predictor where FdiTables::predictors gives one
 // (a model trained for one-step accuracy: docs/fdi.md) and the observer's own table otherwise.
 // Neither runs (and the residual output is 0) unless selected.
@@ -577,6 +578,11 @@ class FdiSystem {
           } else {
             StepOneStepMmo();
           }
+        } else if (above && os_unexplained_ && LaterKnee()) {
+          // Every valve hypothesis is out along paths from an earlier change (a disturbance, a
+          // set point step) while the detector sees a later one: a fault within that change
+          // is tested from its own onset.
+          StartOneStepMmo(false);
         } else {
           StepOneStepMmo();
         }
@@ -593,6 +599,7 @@ class FdiSystem {
         out.mmo[i] = os_mmo_[i].Decide(params_.mmo_thresholds[i], params_.one_step_mmo);
         ApplyDetectability(i, u1_seen, in.h_cm[2], &out.mmo[i]);
       }
+      os_unexplained_ = Unexplained(out.mmo);
     } else if (mmo_active_) {
       for (int i = 0; i < 3; ++i) {
         for (int m = 0; m < kMmoNumModels; ++m) {
@@ -786,6 +793,28 @@ class FdiSystem {
     d->eta[model] = false;
   }
 
+  // Whether A, B and C are each out by eq. (22) in every MMO that counts (and one counts).
+  bool Unexplained(const MmoDecision<T> (&mmo)[3]) const {
+    int counting = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (!confirmation_.usable(i)) continue;
+      const bool* b = mmo[i].b;
+      if (!mmo[i].valid || !(b[kMmoModelA] && b[kMmoModelB] && b[kMmoModelC])) return false;
+      ++counting;
+    }
+    return counting > 0;
+  }
+
+  // restart_later_knee_samples K: the detector's knee inside its window and at least K samples
+  // after the running paths' start (their knee), the u1 loop alive. Costs one change-time
+  // estimate (what a refined sample costs), only on samples where every hypothesis is out.
+  bool LaterKnee() const {
+    const std::uint32_t k = params_.one_step_mmo.restart_later_knee_samples;
+    if (k == 0 || os_loop_lost_ || params_.detection != DetectionFunction::kOneStep) return false;
+    const std::uint32_t knee = OneStepChange();
+    return knee < params_.one_step.window_samples && knee + k <= os_since_ + 1 - os_slack_;
+  }
+
   // The one-step detector's change time of the last sample, at least one sample back.
   std::uint32_t OneStepChange() const {
     const std::uint32_t n = one_step_.EstimateChangeSamples();
@@ -856,6 +885,7 @@ class FdiSystem {
     const std::uint32_t start =
         change + slack <= reach ? change + slack : static_cast<std::uint32_t>(reach);
     os_slack_ = start - change;
+    os_unexplained_ = false;
     os_since_ = start;
     onset_ref_cm_ = ring_ref_[(ring_head_ + kRing - change) % kRing];
     // A reading's variance: half the one-sample window's (the detector's running estimate).
@@ -1048,6 +1078,7 @@ class FdiSystem {
   T os_prediction_[3][kMmoNumModels] = {};    // their newest predictions, cm
   std::uint32_t os_since_ = 0;                // samples since the paths' start (one-step form)
   std::uint32_t os_slack_ = 0;                // samples from the paths' start to the knee
+  bool os_unexplained_ = false;               // the last sample's: A, B, C out in every MMO
   std::uint32_t os_quiet_samples_ = 0;        // samples the detector has been below threshold
   std::uint32_t os_refine_left_ = 0;          // samples left to re-estimate the change time
   bool os_loop_lost_ = false;                 // the paths started at the loss of the u1 loop

@@ -86,6 +86,11 @@ struct OneStepMmoConfig {
   // Q: while the paths run, a rise of the detector after Q quiet samples is a new change and the
   // paths restart from it (fdi_system.h), 0 ... kOneStepMmoMaxHorizon (0 = the detector's window).
   std::uint32_t restart_quiet_samples;
+  // K: while the paths run (not after a loss of the u1 loop) and every valve hypothesis A, B, C
+  // is out by eq. (22) in every MMO that counts, a rise of the detector whose knee lies inside
+  // its window and K or more samples after the paths' start is a new change, and the paths
+  // restart from it (fdi_system.h), 0 ... kOneStepMmoMaxHorizon (0 = never).
+  std::uint32_t restart_later_knee_samples;
   // J: the change time is known to +-J samples. The paths start J samples before the detector's
   // knee, and A, B and G each take the best of the 2J + 1 change times knee - J ... knee + J
   // (a generalised likelihood ratio over the change time; C keeps the knee), 0 ...
