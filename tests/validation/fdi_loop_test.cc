@@ -729,24 +729,31 @@ TEST(FdiCalibrationTest, DeterministicFollowsItsRuleAndReproducesTheCommittedFil
 
 // The committed FDI and its variants (models/fdi-variants/, measured in docs/fdi.md) are what
 // `anfis calibrate` writes from their own settings.
+// Scenario `index` of the default campaign, run by the committed FDI with its one-step MMO
+// settings changed by `change`.
+FdiRunSummary RunCampaignScenarioWith(
+    std::uint64_t index, const std::function<void(runtime::OneStepMmoConfig<double>*)>& change) {
+  const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
+  const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, index));
+  FdiConfig c = TheFdi().config;
+  change(&c.params.one_step_mmo);
+  const HostFactory factory(&TheFdi().set, c);
+  const std::unique_ptr<LoopFdi> fdi = factory.Make(true);
+  return RunFdiScenario(s, fdi.get(), FdiRunOptions{});
+}
+
 // Scenario 17 of the default campaign (a valve stuck open at 394 s on a rig with 0.073 cm of
 // sensor noise): at F_ACT, three samples after the onset, the detector's knee lies ten samples
 // before the onset, and B's path, replayed from there, starts above its threshold and never
 // recovers (the sensor alarm on L1 follows a minute later). Re-estimating the change time on the
 // samples after F_ACT (refine_samples) restarts the paths from the onset, and B is named.
 TEST(FdiOneStepTest, RefiningTheChangeTimeNamesAStuckOpenValveTheFirstKneeMissed) {
-  const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
-  const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, 17));
-  const FdiConfig& variant = TheFdi().config;
-  ASSERT_GT(variant.params.one_step_mmo.refine_samples, 0u);
-  const FdiObserverSet& set = TheFdi().set;
-  for (const std::uint32_t refine : {0u, variant.params.one_step_mmo.refine_samples}) {
+  const std::uint32_t committed = TheFdi().config.params.one_step_mmo.refine_samples;
+  ASSERT_GT(committed, 0u);
+  for (const std::uint32_t refine : {0u, committed}) {
     SCOPED_TRACE("refine_samples " + std::to_string(refine));
-    FdiConfig c = variant;
-    c.params.one_step_mmo.refine_samples = refine;
-    const HostFactory factory(&set, c);
-    const std::unique_ptr<LoopFdi> fdi = factory.Make(true);
-    const FdiRunSummary sum = RunFdiScenario(s, fdi.get(), FdiRunOptions{});
+    const FdiRunSummary sum =
+        RunCampaignScenarioWith(17, [&](auto* m) { m->refine_samples = refine; });
     ASSERT_GT(sum.detection_s, 394.0);
     if (refine == 0) {
       EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kNone);
@@ -781,19 +788,14 @@ TEST(FdiOneStepTest, ALoopLostWhileThePathsRunRestartsThemFromTheLoss) {
 // against the old paths, B is never named and the rising h1 ends in an L1 sensor alarm; with the
 // committed restart_quiet_samples (20) the paths restart at the fault and B is named.
 TEST(FdiOneStepTest, ARiseAfterAShortQuietSpellRestartsThePaths) {
-  const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
-  const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, 137));
   const FdiConfig& committed = TheFdi().config;
   ASSERT_GT(committed.params.one_step_mmo.restart_quiet_samples, 0u);
   ASSERT_LT(committed.params.one_step_mmo.restart_quiet_samples,
             committed.params.one_step.window_samples);
   for (const std::uint32_t quiet : {0u, committed.params.one_step_mmo.restart_quiet_samples}) {
     SCOPED_TRACE("restart_quiet_samples " + std::to_string(quiet));
-    FdiConfig c = committed;
-    c.params.one_step_mmo.restart_quiet_samples = quiet;
-    const HostFactory factory(&TheFdi().set, c);
-    const std::unique_ptr<LoopFdi> fdi = factory.Make(true);
-    const FdiRunSummary sum = RunFdiScenario(s, fdi.get(), FdiRunOptions{});
+    const FdiRunSummary sum =
+        RunCampaignScenarioWith(137, [&](auto* m) { m->restart_quiet_samples = quiet; });
     ASSERT_LT(sum.detection_s, 411.0);  // F_ACT from before the fault
     if (quiet == 0) {
       EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kNone);
@@ -814,17 +816,12 @@ TEST(FdiOneStepTest, ARiseAfterAShortQuietSpellRestartsThePaths) {
 // the command has saturated and the onset lies before the new paths; with the committed
 // setting the detector's later knee restarts the paths near the fault and A is named.
 TEST(FdiOneStepTest, ALaterKneeRestartsPathsEveryHypothesisLeft) {
-  const CampaignSpec spec = LoadCampaignSpec("models/campaigns/default.json");
-  const plant::Scenario s = BuildCampaignScenario(spec, DrawCampaignScenario(spec, 344));
-  const FdiConfig& committed = TheFdi().config;
-  ASSERT_GT(committed.params.one_step_mmo.restart_later_knee_samples, 0u);
-  for (const std::uint32_t k : {0u, committed.params.one_step_mmo.restart_later_knee_samples}) {
+  const std::uint32_t committed = TheFdi().config.params.one_step_mmo.restart_later_knee_samples;
+  ASSERT_GT(committed, 0u);
+  for (const std::uint32_t k : {0u, committed}) {
     SCOPED_TRACE("restart_later_knee_samples " + std::to_string(k));
-    FdiConfig c = committed;
-    c.params.one_step_mmo.restart_later_knee_samples = k;
-    const HostFactory factory(&TheFdi().set, c);
-    const std::unique_ptr<LoopFdi> fdi = factory.Make(true);
-    const FdiRunSummary sum = RunFdiScenario(s, fdi.get(), FdiRunOptions{});
+    const FdiRunSummary sum =
+        RunCampaignScenarioWith(344, [&](auto* m) { m->restart_later_knee_samples = k; });
     ASSERT_LT(sum.detection_s, 531.0);  // F_ACT from before the fault
     if (k == 0) {
       EXPECT_EQ(sum.alarm, runtime::ActuatorFault::kNone);
