@@ -807,7 +807,8 @@ class FdiSystem {
 
   // restart_later_knee_samples K: the detector's knee inside its window and at least K samples
   // after the running paths' start (their knee), the u1 loop alive. Costs one change-time
-  // estimate (what a refined sample costs), only on samples where every hypothesis is out.
+  // estimate (what a refined sample costs), only on samples where every hypothesis is out; the
+  // restart it triggers costs a start and that estimate.
   bool LaterKnee() const {
     const std::uint32_t k = params_.one_step_mmo.restart_later_knee_samples;
     if (k == 0 || os_loop_lost_ || params_.detection != DetectionFunction::kOneStep) return false;
