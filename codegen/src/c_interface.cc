@@ -278,9 +278,11 @@ std::size_t StateBytesBound(std::size_t scalar_bytes, std::size_t max_lag, std::
   // The one-step detector: its residual ring, scales and deviations (one_step_detector.h).
   const std::size_t one_step =
       (runtime::kOneStepMaxWindow * 3 + runtime::kOneStepMaxBias) * scalar_bytes;
-  // The one-step MMOs' paths from each candidate change time (one_step_mmo.h): A's and B's path
-  // and error and G's three sums per candidate, in each of the three MMOs.
-  const std::size_t candidates = 3 * 7 * runtime::kOneStepMmoMaxCandidates * scalar_bytes;
+  // The one-step MMOs' paths from each candidate change time (one_step_mmo.h), in each of the
+  // three MMOs: A's and B's path and error per later candidate, G's three sums per candidate.
+  const std::size_t candidates =
+      3 * (2 * 2 * 2 * runtime::kOneStepMmoMaxSlack + 3 * runtime::kOneStepMmoMaxCandidates) *
+      scalar_bytes;
   return RoundUp(kObservers * observer + ring + one_step + candidates + kFixedBytes, kWordBytes);
 }
 

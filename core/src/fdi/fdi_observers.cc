@@ -1,6 +1,5 @@
 #include "anfis/core/fdi/fdi_observers.h"
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <utility>
@@ -179,8 +178,10 @@ void FdiObserverSet::Add(size_t entry, size_t s, AnfisModel model, const std::st
 }
 
 void FdiObserverSet::RequirePredictors(const FdiConfig& config) const {
+  bool predicted[6] = {};
   for (size_t k = 0; k < config.one_step_predictors.size(); ++k) {
     const auto s = static_cast<size_t>(config.one_step_predictors[k]);
+    predicted[s] = true;
     if (has_predictor(s)) continue;
     throw Error(config.source + ": /one_step_predictors/" + std::to_string(k),
                 FdiObserverNames()[s] + " has no one-step predictor" +
@@ -192,12 +193,7 @@ void FdiObserverSet::RequirePredictors(const FdiConfig& config) const {
   // (runtime/one_step_mmo.h; FdiSystem::Init refuses it too).
   if (config.params.one_step_mmo.change_slack_samples == 0) return;
   for (const std::uint8_t slot : config.params.mmo_observer) {
-    const bool predictor =
-        has_predictor(slot) &&
-        std::find(config.one_step_predictors.begin(), config.one_step_predictors.end(),
-                  static_cast<int>(slot)) != config.one_step_predictors.end();
-    const auto& table = *tables_[predictor ? 6 + static_cast<size_t>(slot) : slot];
-    const std::size_t lag = runtime::ObserverU1MaxLag(table);
+    const std::size_t lag = runtime::ObserverU1MaxLag(*tables_[predicted[slot] ? 6 + slot : slot]);
     if (lag > 1) {
       throw Error(config.source + ": /mmo/one_step/change_slack_samples",
                   "the MMO model of " + FdiObserverNames()[slot] + " reads u1 at lag " +

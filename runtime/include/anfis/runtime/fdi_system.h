@@ -578,13 +578,16 @@ class FdiSystem {
           } else {
             StepOneStepMmo();
           }
-        } else if (above && os_unexplained_ && LaterKnee()) {
+        } else {
           // Every valve hypothesis is out along paths from an earlier change (a disturbance, a
           // set point step) while the detector sees a later one: a fault within that change
           // is tested from its own onset.
-          StartOneStepMmo(false);
-        } else {
-          StepOneStepMmo();
+          const std::uint32_t knee = above && os_unexplained_ ? LaterKnee() : 0u;
+          if (knee > 0) {
+            StartOneStepMmo(false, knee);
+          } else {
+            StepOneStepMmo();
+          }
         }
         os_quiet_samples_ =
             above ? 0u : os_quiet_samples_ + (os_quiet_samples_ < kSampleCountLimit ? 1u : 0u);
@@ -599,7 +602,7 @@ class FdiSystem {
         out.mmo[i] = os_mmo_[i].Decide(params_.mmo_thresholds[i], params_.one_step_mmo);
         ApplyDetectability(i, u1_seen, in.h_cm[2], &out.mmo[i]);
       }
-      os_unexplained_ = Unexplained(out.mmo);
+      os_unexplained_ = params_.one_step_mmo.restart_later_knee_samples > 0 && Unexplained(out.mmo);
     } else if (mmo_active_) {
       for (int i = 0; i < 3; ++i) {
         for (int m = 0; m < kMmoNumModels; ++m) {
@@ -805,15 +808,17 @@ class FdiSystem {
     return counting > 0;
   }
 
-  // restart_later_knee_samples K: the detector's knee inside its window and at least K samples
-  // after the running paths' start (their knee), the u1 loop alive. Costs one change-time
-  // estimate (what a refined sample costs), only on samples where every hypothesis is out; the
-  // restart it triggers costs a start and that estimate.
-  bool LaterKnee() const {
+  // restart_later_knee_samples K: the detector's knee (samples back) when it lies inside its
+  // window and at least K samples after the running paths' start (their knee), the u1 loop
+  // alive; 0 otherwise. Costs one change-time estimate (what a refined sample costs), only on
+  // samples where every hypothesis is out; the restart from that knee costs a start.
+  std::uint32_t LaterKnee() const {
     const std::uint32_t k = params_.one_step_mmo.restart_later_knee_samples;
-    if (k == 0 || os_loop_lost_ || params_.detection != DetectionFunction::kOneStep) return false;
+    if (k == 0 || os_loop_lost_ || params_.detection != DetectionFunction::kOneStep) return 0;
     const std::uint32_t knee = OneStepChange();
-    return knee < params_.one_step.window_samples && knee + k <= os_since_ + 1 - os_slack_;
+    const bool later =
+        knee < params_.one_step.window_samples && knee + k <= os_since_ + 1 - os_slack_;
+    return later ? knee : 0u;
   }
 
   // The one-step detector's change time of the last sample, at least one sample back.
@@ -862,7 +867,8 @@ class FdiSystem {
   // then per MMO the bias and the anchor over the samples before it and the path since (at most
   // rewind + kMaxLag samples of the ring). Cost: at most MaxRewind + 4 x kOneStepMaxWindow
   // predictions per MMO.
-  void StartOneStepMmo(bool loop_lost_at_start) {
+  // `knee`: the change time already estimated on this sample (0: estimate it here).
+  void StartOneStepMmo(bool loop_lost_at_start, std::uint32_t knee = 0) {
     mmo_active_ = true;
     f_act_samples_ = 0;
     os_quiet_samples_ = 0;
@@ -874,7 +880,8 @@ class FdiSystem {
     if (loop_lost_at_start) {
       BeginOneStepPaths(since_loop_ok_, 0);
     } else {
-      BeginOneStepPaths(OneStepChange(), params_.one_step_mmo.change_slack_samples);
+      BeginOneStepPaths(knee > 0 ? knee : OneStepChange(),
+                        params_.one_step_mmo.change_slack_samples);
     }
   }
 

@@ -69,9 +69,9 @@ namespace anfis::runtime {
 
 constexpr std::uint32_t kOneStepMmoMaxHorizon = 600;  // samples
 constexpr double kOneStepMmoPathLimitCm = 1000.0;
-constexpr std::uint32_t kOneStepMmoMaxRefine = 30;  // samples
-constexpr std::uint32_t kOneStepMmoMaxSlack = 3;    // samples
-constexpr std::uint32_t kOneStepMmoMaxCandidates = 2 * kOneStepMmoMaxSlack + 1;
+constexpr std::uint32_t kOneStepMmoMaxRefine = 30;                               // samples
+constexpr std::uint32_t kOneStepMmoMaxSlack = 3;                                 // samples
+constexpr std::uint32_t kOneStepMmoMaxCandidates = 2 * kOneStepMmoMaxSlack + 1;  // k = 0 ... 2J
 
 template <typename T>
 struct OneStepMmoConfig {
@@ -116,11 +116,13 @@ class OneStepMmo {
       path_[x] = T(0);
       sse_[x] = T(0);
     }
-    for (std::uint32_t k = 0; k < kOneStepMmoMaxCandidates; ++k) {
-      for (int x = 0; x < 2; ++x) {
+    for (int x = 0; x < 2; ++x) {
+      for (std::uint32_t k = 0; k < 2 * kOneStepMmoMaxSlack; ++k) {
         cand_path_[x][k] = T(0);
         cand_sse_[x][k] = T(0);
       }
+    }
+    for (std::uint32_t k = 0; k < kOneStepMmoMaxCandidates; ++k) {
       sum_r_dc_[k] = T(0);
       sum_r_u_[k] = T(0);
       sum_rr_[k] = T(0);
@@ -146,14 +148,15 @@ class OneStepMmo {
       const T d = path_[x] - anchor_;
       sse_[x] += d * d;
     }
-    // A and B from each candidate change k samples after the path's start (the knee is k = J):
-    // the actual input's residual up to it, the hypothesis's after.
+    // A and B from each later candidate change k = 1 ... 2J samples after the path's start (k = 0
+    // is path_ itself; the knee is k = J): the actual input's residual up to it, the
+    // hypothesis's after.
     const std::uint32_t candidates = 2 * slack_ + 1;
     for (int x = 0; x < 2; ++x) {
-      for (std::uint32_t k = 0; k < candidates; ++k) {
-        const T p = Limit(cand_path_[x][k] + ((samples_ <= k ? e_u : e[x]) - bias_));
-        cand_path_[x][k] = p;
-        cand_sse_[x][k] += (p - anchor_) * (p - anchor_);
+      for (std::uint32_t k = 1; k < candidates; ++k) {
+        const T p = Limit(cand_path_[x][k - 1] + ((samples_ <= k ? e_u : e[x]) - bias_));
+        cand_path_[x][k - 1] = p;
+        cand_sse_[x][k - 1] += (p - anchor_) * (p - anchor_);
       }
     }
     // D_C = E_U - E_C: the difference of the two predictions, summed.
@@ -216,11 +219,11 @@ class OneStepMmo {
   }
 
  private:
-  // SSE of A or B at the best of the 2J + 1 change times.
+  // SSE of A or B at the best of the 2J + 1 change times (k = 0: sse_ itself).
   T BestCandidateError(int x) const {
-    T best = cand_sse_[x][0];
+    T best = sse_[x];
     for (std::uint32_t k = 1; k <= 2 * slack_; ++k) {
-      best = cand_sse_[x][k] < best ? cand_sse_[x][k] : best;
+      best = cand_sse_[x][k - 1] < best ? cand_sse_[x][k - 1] : best;
     }
     return best;
   }
@@ -294,8 +297,8 @@ class OneStepMmo {
   std::uint32_t samples_ = 0;
   T path_[kMmoNumModels] = {};  // A and B from the path's start, C from the knee, U
   T sse_[kMmoNumModels] = {};
-  T cand_path_[2][kOneStepMmoMaxCandidates] = {};  // A, B from each candidate change k
-  T cand_sse_[2][kOneStepMmoMaxCandidates] = {};
+  T cand_path_[2][2 * kOneStepMmoMaxSlack] = {};  // A, B from each later change k = 1 ... 2J
+  T cand_sse_[2][2 * kOneStepMmoMaxSlack] = {};
   T predicted_c_ = T(0);                       // D_C(m), cm
   T sum_ed_c_ = T(0);                          // sum (E_C(m) - c) D_C(m)
   T sum_dd_c_ = T(0);                          // sum D_C(m)^2

@@ -79,7 +79,9 @@ class FdiObserverSet {
   // The FDI tables over these observers, the predictors the configuration names (an Error at
   // /one_step_predictors/k when one is missing) and the configuration's parameters.
   runtime::FdiTables<double> Tables(const FdiConfig& config) const;
-  // That Error, when the configuration names a predictor this set lacks.
+  // That Error, when the configuration names a predictor this set lacks; and one at
+  // /mmo/one_step/change_slack_samples when a slack is set and an MMO's model reads u1 at a lag
+  // above 1.
   void RequirePredictors(const FdiConfig& config) const;
 
  private:
